@@ -108,8 +108,10 @@ void HalDriver::reset_counters() {
 
 HalStatus HalDriver::activate() {
   if (active_) return HalStatus::ok;
+  activation_error_.clear();
   if (!on_activate()) {
     ++counters_.transfer_failures;
+    if (activation_error_.empty()) activation_error_ = "the driver gave no reason";
     return HalStatus::fault;
   }
   active_ = true;

@@ -21,6 +21,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "hal/channel.hpp"
 
@@ -68,6 +69,9 @@ class HalDriver {
 
   bool active() const { return active_; }
   bool safe_latched() const { return safe_latched_; }
+  // Why the last activate() failed, for the operator ("" after a successful
+  // one). Activation is not on the tick path, so a string is fine here.
+  const std::string& activation_error() const { return activation_error_; }
 
   // --- Channels (indices resolved at configure time) ----------------------
   std::size_t input_count() const { return n_inputs_; }
@@ -100,7 +104,8 @@ class HalDriver {
   HalDriver(std::span<const InputChannelConfig> inputs, std::span<const OutputChannelConfig> outputs,
             const std::string& field);
 
-  // false: the device could not be opened; the driver stays inactive.
+  // false: the device could not be opened; the driver stays inactive and
+  // should say why with set_activation_error() (device, step, errno).
   virtual bool on_activate() = 0;
   virtual void on_deactivate() = 0;
   // Fill samples[i] for every input (pre-set to {NaN, none}). false: the
@@ -109,6 +114,9 @@ class HalDriver {
   // Send raw[i]; set result[i] to fresh (sent) or error (refused). false:
   // the transfer as a whole failed.
   virtual bool emit(double t_s, double dt_s, std::span<const double> raw, std::span<SampleState> result) = 0;
+
+  // For on_activate(): the reason activation failed.
+  void set_activation_error(std::string reason) { activation_error_ = std::move(reason); }
 
  private:
   void process_input(std::size_t i, const RawSample& s, double t_s);
@@ -135,6 +143,7 @@ class HalDriver {
   DriverCounters counters_{};
   bool active_ = false;
   bool safe_latched_ = false;
+  std::string activation_error_;
 };
 
 }  // namespace cmracd::hal

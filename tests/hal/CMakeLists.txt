@@ -22,3 +22,12 @@ cmracd_add_test(hal_sim_tests
 cmracd_add_test(hal_water_brake_tests
   SOURCES water_brake_test.cpp
   LIBS cmracd_hal cmracd_ident)
+
+# The SocketCAN driver over socketpair(AF_UNIX, SOCK_SEQPACKET) carrying
+# can_frame records (the CI kernel has no CAN), its codec, and its open path.
+cmracd_add_test(hal_socketcan_tests
+  SOURCES
+    socketcan_signal_test.cpp
+    socketcan_driver_test.cpp
+    socketcan_allocation_test.cpp
+  LIBS cmracd_hal cmracd_allocation_counter)
