@@ -3,6 +3,7 @@
 #include <type_traits>
 
 #include "config/controller_spec.hpp"
+#include "config/exact_numbers.hpp"
 #include "config/first_order_controller_section.hpp"
 #include "config/reference_model_section.hpp"
 #include "config/second_order_controller_section.hpp"
@@ -85,15 +86,21 @@ ControllerSpec parse_controller(const YamlSection& c, double period_s) {
 
 std::string describe(const ControllerSpec& spec) {
   std::ostringstream os;
+  use_exact_numbers(os);
   os << "controller:\n  type: " << to_string(spec.type) << "\n";
   std::visit(
       [&os](const auto& law) {
         using C = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<C, control::PiConfig>)
+        if constexpr (std::is_same_v<C, control::PiConfig>) {
           os << "  kp: " << law.kp << "\n  ki_per_s: " << law.ki_per_s << "\n  tracking_time_s: " << law.tracking_time_s
              << "\n";
-        else
+          if (law.reference_order == control::ReferenceModelOrder::first)
+            describe_reference_model(os, law.first);
+          else
+            describe_reference_model(os, law.second);
+        } else {
           describe_law(os, law);
+        }
       },
       spec.law);
   return os.str();

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "config/identifier_section.hpp"
 #include "config/reference_model_section.hpp"
+#include "config/robust_modifications_section.hpp"
 #include "config/yaml_section.hpp"
 
 namespace cmracd::config {
@@ -16,7 +18,6 @@ namespace cmracd::config {
 namespace {
 
 const Range kZeroToTwo{0.0, 2.0, true, true};      // (0, 2)
-const Range kUnitHalfOpen{0.0, 1.0, false, true};  // [0, 1)
 
 // A vector of the law's length: [theta, k (, d)] or [-a_p, b_p (, c)].
 template <bool HasOffset>
@@ -97,22 +98,8 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
           b->fail("upper", "upper[1] (k) must be < 0: sgn(k*) = sgn(b_m) sgn(b_p) = -1 is known");
         b->finish();
       }
-      if (const auto l = r->section_if("leakage")) {
-        const std::string kind = l->choice("kind", {"none", "sigma", "e_modification"});
-        law.leakage.kind = kind == "sigma"            ? control::LeakageKind::sigma
-                           : kind == "e_modification" ? control::LeakageKind::e_modification
-                                                      : control::LeakageKind::none;
-        if (law.leakage.kind != control::LeakageKind::none) {
-          law.leakage.rate = l->number("rate", Range::open(0.0, 1.0));
-          if (l->has("prior")) law.leakage.prior = vector_n<HasOffset>(*l, "prior");
-        }
-        l->finish();
-      }
-      if (const auto d = r->section_if("dead_zone")) {
-        law.dead_zone.absolute = d->number_or("absolute", 0.0, Range::non_negative());
-        law.dead_zone.normalized = d->number_or("normalized", 0.0, Range::non_negative());
-        d->finish();
-      }
+      law.leakage = parse_leakage<n>(*r);
+      law.dead_zone = parse_dead_zone(*r);
       const std::string sat =
           r->choice_or("saturation", "freeze", {"freeze", "freeze_unless_sign_certain", "adapt"});
       law.saturation = sat == "adapt"    ? control::SaturationHandling::adapt
@@ -129,55 +116,6 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
     }
   }
   return law;
-}
-
-template <bool HasOffset>
-typename control::CmracFirstOrderConfig<HasOffset>::Identifier::Config parse_identifier(const YamlSection& c) {
-  constexpr int n = control::kFirstOrderParameters<HasOffset>;
-  typename control::CmracFirstOrderConfig<HasOffset>::Identifier::Config id;
-  const YamlSection s = c.section("identifier");
-  id.kind = control::identifier_kind_from_string(s.choice_or("kind", "rls", {"rls", "riv", "sl"}));
-  const auto theta0 =
-      s.has("theta0") ? vector_n<HasOffset>(s, "theta0") : control::FirstOrderParameters<HasOffset>::Zero().eval();
-  id.min_excitation_ratio = s.number_or("min_excitation_ratio", 0.0, kUnitHalfOpen);
-  ident::Matrix<n> p0 = 1000.0 * ident::Matrix<n>::Identity();
-  if (id.kind != control::IdentifierKind::sl && s.has("p0_diagonal")) {
-    const auto d = vector_n<HasOffset>(s, "p0_diagonal");
-    for (int i = 0; i < n; ++i)
-      if (!(d(i) > 0.0)) s.fail("p0_diagonal", "every element must be > 0 (a positive definite P0)");
-    p0 = d.asDiagonal();
-  }
-  switch (id.kind) {
-    case control::IdentifierKind::rls:
-      id.rls.forgetting = ident::forgetting_from_string(
-          s.choice_or("forgetting", "directional", {"none", "exponential", "directional"}));
-      if (id.rls.forgetting != ident::Forgetting::none)
-        id.rls.lambda = s.number_or("lambda", id.rls.lambda, Range::open_closed(0.0, 1.0));
-      id.rls.theta0 = theta0;
-      id.rls.p0 = p0;
-      break;
-    case control::IdentifierKind::riv: {
-      id.riv.forgetting = ident::forgetting_from_string(s.choice_or("forgetting", "exponential", {"none", "exponential"}));
-      if (id.riv.forgetting != ident::Forgetting::none)
-        id.riv.lambda = s.number_or("lambda", id.riv.lambda, Range::open_closed(0.0, 1.0));
-      id.riv.theta0 = theta0;
-      id.riv.p0 = p0;
-      const std::string src = s.choice_or("instruments", "external", {"external", "auxiliary_estimates"});
-      id.instruments.source =
-          src == "external" ? ident::InstrumentSource::external : ident::InstrumentSource::auxiliary_estimates;
-      break;
-    }
-    case control::IdentifierKind::sl:
-      id.sl.theta0 = theta0;
-      if (const auto sl = s.section_if("sl")) {
-        id.sl.alpha = sl->number_or("alpha", id.sl.alpha, kZeroToTwo);
-        id.sl.beta = sl->number_or("beta", id.sl.beta, Range::positive());
-        sl->finish();
-      }
-      break;
-  }
-  s.finish();
-  return id;
 }
 
 template <class Law, class Config>
@@ -200,8 +138,9 @@ template <bool HasOffset>
 void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
   const bool robust = c.form == control::AdaptationForm::robust;
   os << "  order: 1\n  offset: " << (HasOffset ? "true" : "false") << "\n  form: " << control::to_string(c.form)
-     << "\n  reference_model: {order: 1, a_m: " << c.reference_model.a_m << ", b_m: " << c.reference_model.b_m
-     << "}\n  plant: {b_sign: " << c.plant.b_sign;
+     << "\n";
+  describe_reference_model(os, c.reference_model);
+  os << "  plant: {b_sign: " << c.plant.b_sign;
   if (robust) os << ", b_abs_min: " << c.plant.b_abs_min << ", b_abs_max: " << c.plant.b_abs_max;
   os << "}\n";
   if (robust)
@@ -229,12 +168,9 @@ void describe_modifications(std::ostream& os, const control::FirstOrderLawConfig
     list(os, c.bounds.lower);
     os << ", upper: ";
     list(os, c.bounds.upper);
-    os << "}\n    leakage: {kind: "
-       << (c.leakage.kind == control::LeakageKind::none    ? "none"
-           : c.leakage.kind == control::LeakageKind::sigma ? "sigma"
-                                                           : "e_modification")
-       << ", rate: " << c.leakage.rate << "}\n    dead_zone: {absolute: " << c.dead_zone.absolute
-       << ", normalized: " << c.dead_zone.normalized << "}\n    saturation: " << to_string(c.saturation) << "\n";
+    os << "}\n";
+    describe_leakage_and_dead_zone(os, c.leakage, c.dead_zone);
+    os << "    saturation: " << to_string(c.saturation) << "\n";
   } else {
     os << "  seed: {gamma: " << c.gamma << ", dead_zone: " << c.dead_zone.absolute;
   }
@@ -251,33 +187,7 @@ template <bool HasOffset>
 void describe_cmrac(std::ostream& os, const control::CmracFirstOrderConfig<HasOffset>& c) {
   describe_direct(os, c.law);
   os << "  start_at_certainty_equivalence: " << (c.start_at_certainty_equivalence ? "true" : "false") << "\n";
-  const auto& id = c.identifier;
-  os << "  identifier:\n    kind: " << control::to_string(id.kind)
-     << "\n    min_excitation_ratio: " << id.min_excitation_ratio << "\n";
-  switch (id.kind) {
-    case control::IdentifierKind::rls:
-      os << "    forgetting: " << ident::to_string(id.rls.forgetting) << "\n    lambda: " << id.rls.lambda
-         << "\n    theta0: ";
-      list(os, id.rls.theta0);
-      os << "\n    p0_diagonal: ";
-      list(os, id.rls.p0.diagonal());
-      os << "\n";
-      break;
-    case control::IdentifierKind::riv:
-      os << "    forgetting: " << ident::to_string(id.riv.forgetting) << "\n    lambda: " << id.riv.lambda
-         << "\n    theta0: ";
-      list(os, id.riv.theta0);
-      os << "\n    p0_diagonal: ";
-      list(os, id.riv.p0.diagonal());
-      os << "\n    instruments: "
-         << (id.instruments.source == ident::InstrumentSource::external ? "external" : "auxiliary_estimates") << "\n";
-      break;
-    case control::IdentifierKind::sl:
-      os << "    theta0: ";
-      list(os, id.sl.theta0);
-      os << "\n    sl: {alpha: " << id.sl.alpha << ", beta: " << id.sl.beta << "}\n";
-      break;
-  }
+  describe_identifier<typename control::CmracFirstOrderConfig<HasOffset>::Identifier>(os, c.identifier);
   describe_modifications(os, c.law);
   if (c.law.form == control::AdaptationForm::robust)
     os << "  gamma_indirect: " << c.gamma_indirect << "\n  indirect_warmup_updates: " << c.indirect_warmup_updates
@@ -303,7 +213,7 @@ control::CmracFirstOrderConfig<HasOffset> parse_cmrac_first_order(const YamlSect
   std::optional<YamlSection> mods;
   m.law = parse_law<HasOffset>(c, period_s, mods);
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
-  m.identifier = parse_identifier<HasOffset>(c);
+  m.identifier = parse_identifier<typename control::CmracFirstOrderConfig<HasOffset>::Identifier>(c);
   if (m.law.form == control::AdaptationForm::robust) {
     // At the controller level, as gamma_indirect of the second-order CMRAC.
     m.gamma_indirect = c.number_or("gamma_indirect", m.gamma_indirect, kZeroToTwo);

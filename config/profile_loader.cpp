@@ -1,8 +1,10 @@
 // load_profile: file -> YAML -> overrides -> typed, validated Profile.
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "config/exact_numbers.hpp"
 #include "config/profile.hpp"
 #include "config/program_section.hpp"
 #include "config/set_override.hpp"
@@ -107,19 +109,18 @@ Profile load_profile(const std::string& file, const std::vector<std::string>& ov
 
 std::string describe(const Profile& p) {
   std::ostringstream os;
-  os << "# resolved profile " << p.name << " (from " << p.file << ")\n";
+  use_exact_numbers(os);
+  os << "# resolved profile " << p.name << " (from " << p.file << ")\nprofile: " << p.name << "\n";
   os << "loop:\n  period_s: " << p.period_s << "\n  measured_channel: " << p.measured_channel
      << "\n  actuator_channel: " << p.actuator_channel << "\n";
   if (!p.speed_channel.empty()) os << "  speed_channel: " << p.speed_channel << "\n";
   YAML::Node hal_doc;
   hal_doc["hal"] = hal_to_yaml(p.hal);
   os << hal_doc << "\n";
-  os << "reference:\n  program:\n    kind: " << control::to_string(p.program.kind) << "\n    offset: " << p.program.offset
-     << "\n    amplitude: " << p.program.amplitude << "\n    period_s: " << p.program.period_s
-     << "\n  prefilter_time_constant_s: " << p.prefilter.time_constant_s << "\n";
+  describe_reference(os, p.program, p.prefilter);
   os << describe(p.controller);
-  os << "output:\n  min: " << p.output.u_min << "\n  max: " << p.output.u_max
-     << "\n  rate_limit_per_s: " << p.output.rate_limit_per_s << "\n";
+  os << "output:\n  min: " << p.output.u_min << "\n  max: " << p.output.u_max << "\n";
+  if (std::isfinite(p.output.rate_limit_per_s)) os << "  rate_limit_per_s: " << p.output.rate_limit_per_s << "\n";
   os << "log:\n  decimation: " << p.log.decimation << "\n  ring_capacity: " << p.log.ring_capacity << "\n";
   os << "summary:\n  warmup_s: " << p.summary.warmup_s << "\n  settling_band: " << p.summary.settling_band << "\n";
   return os.str();

@@ -60,4 +60,29 @@ ReferenceSettings parse_reference(const YamlSection& r, double period_s) {
   return s;
 }
 
+void describe_reference(std::ostream& os, const control::ReferenceProgramConfig& c,
+                        const control::PrefilterConfig& prefilter) {
+  using control::ProgramKind;
+  os << "reference:\n  program:\n    kind: " << control::to_string(c.kind) << "\n    offset: " << c.offset << "\n";
+  if (c.kind != ProgramKind::constant && c.kind != ProgramKind::staircase && c.kind != ProgramKind::propeller)
+    os << "    amplitude: " << c.amplitude << "\n";
+  os << "    start_s: " << c.start_s << "\n";
+  switch (c.kind) {
+    case ProgramKind::square:
+    case ProgramKind::sine:
+    case ProgramKind::ramp:
+    case ProgramKind::chirp: os << "    period_s: " << c.period_s << "\n"; break;
+    case ProgramKind::staircase:
+      os << "    period_s: " << c.period_s << "\n    levels: [";
+      for (int i = 0; i < c.n_levels; ++i) os << (i ? ", " : "") << c.levels[static_cast<std::size_t>(i)];
+      os << "]\n";
+      break;
+    default: break;
+  }
+  if (c.kind == ProgramKind::prbs) os << "    hold_s: " << c.hold_s << "\n    seed: " << c.seed << "\n";
+  if (c.kind == ProgramKind::chirp) os << "    f0_hz: " << c.f0_hz << "\n    f1_hz: " << c.f1_hz << "\n";
+  if (c.kind == ProgramKind::propeller) os << "    k_nm_per_rpm2: " << c.propeller_k << "\n";
+  os << "  prefilter_time_constant_s: " << prefilter.time_constant_s << "\n";
+}
+
 }  // namespace cmracd::config

@@ -3,6 +3,8 @@
 //   reference:
 //     program: {kind: square, offset: 35, amplitude: 5, period_s: 400}
 //     prefilter_time_constant_s: 5
+#include <ostream>
+
 #include "control/prefilter.hpp"
 #include "control/reference_program.hpp"
 
@@ -16,5 +18,10 @@ struct ReferenceSettings {
 };
 
 ReferenceSettings parse_reference(const YamlSection& reference, double period_s);
+
+// The `reference:` section with exactly the keys parse_reference reads for
+// the program's kind (--check-config; parses back to the same settings).
+void describe_reference(std::ostream& os, const control::ReferenceProgramConfig& program,
+                        const control::PrefilterConfig& prefilter);
 
 }  // namespace cmracd::config

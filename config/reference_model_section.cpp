@@ -54,4 +54,13 @@ ReferenceModelChoice parse_reference_model(const YamlSection& controller, double
   return out;
 }
 
+void describe_reference_model(std::ostream& os, const control::FirstOrderReferenceModel& m) {
+  os << "  reference_model: {order: 1, a_m: " << m.a_m << ", b_m: " << m.b_m << "}\n";
+}
+
+void describe_reference_model(std::ostream& os, const control::SecondOrderReferenceModel& m) {
+  os << "  reference_model: {order: 2, a_m1: " << m.a_m1 << ", a_m2: " << m.a_m2 << ", k_m: " << m.k_m
+     << ", b_m0: " << m.b_m0 << "}\n";
+}
+
 }  // namespace cmracd::config

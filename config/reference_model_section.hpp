@@ -5,6 +5,8 @@
 //   reference_model: {order: 2, poles: [0.70, 0.99005], b_m0: 0}       # real poles, unity DC gain
 //   reference_model: {order: 1, a_m: -0.99, b_m: 0.01}          # seed coefficients (eq. 2.2)
 //   reference_model: {order: 2, a_m1: .., a_m2: .., k_m: .., b_m0: ..}  # eq. 2.8
+#include <ostream>
+
 #include "control/pi_controller.hpp"
 #include "control/reference_model.hpp"
 
@@ -20,5 +22,10 @@ struct ReferenceModelChoice {
 
 // Reads controller.reference_model (required).
 ReferenceModelChoice parse_reference_model(const YamlSection& controller, double period_s);
+
+// "  reference_model: {...}\n" in coefficient form (eq. 2.2 / 2.8), indented
+// under `controller:`; parse_reference_model reads it back to the same model.
+void describe_reference_model(std::ostream& os, const control::FirstOrderReferenceModel& m);
+void describe_reference_model(std::ostream& os, const control::SecondOrderReferenceModel& m);
 
 }  // namespace cmracd::config

@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "config/identifier_section.hpp"
 #include "config/reference_model_section.hpp"
+#include "config/robust_modifications_section.hpp"
 #include "config/yaml_section.hpp"
-#include "control/second_order_prior.hpp"
 
 namespace cmracd::config {
 
@@ -29,7 +30,6 @@ Vec vector4(const YamlSection& s, const std::string& key) { return to_vector(s.n
 
 const Range kZeroToTwo{0.0, 2.0, true, true};           // (0, 2)
 const Range kZeroToTwoClosed{0.0, 2.0, false, true};    // [0, 2)
-const Range kUnitHalfOpen{0.0, 1.0, false, true};       // [0, 1)
 
 // What MRAC-2 and CMRAC-2 share: form, reference model, sign, scaling, theta0.
 struct Common {
@@ -91,22 +91,8 @@ control::RobustLawConfig<kN> parse_robust(const YamlSection& c, double k_sign) {
   }
   r.adaptation_decimation = static_cast<int>(
       s->integer_or("adaptation_decimation", 1, 1, control::kMaxAdaptationDecimation));
-  if (const auto l = s->section_if("leakage")) {
-    const std::string kind = l->choice("kind", {"none", "sigma", "e_modification"});
-    r.leakage.kind = kind == "sigma"            ? control::LeakageKind::sigma
-                     : kind == "e_modification" ? control::LeakageKind::e_modification
-                                                : control::LeakageKind::none;
-    if (r.leakage.kind != control::LeakageKind::none) {
-      r.leakage.rate = l->number("rate", Range::open(0.0, 1.0));
-      if (l->has("prior")) r.leakage.prior = vector4(*l, "prior");
-    }
-    l->finish();
-  }
-  if (const auto d = s->section_if("dead_zone")) {
-    r.dead_zone.absolute = d->number_or("absolute", 0.0, Range::non_negative());
-    r.dead_zone.normalized = d->number_or("normalized", 0.0, Range::non_negative());
-    d->finish();
-  }
+  r.leakage = parse_leakage<kN>(*s);
+  r.dead_zone = parse_dead_zone(*s);
   r.freeze_on_saturation = s->boolean_or("freeze_on_saturation", true);
   s->finish();
   return r;
@@ -123,73 +109,6 @@ control::SeedLawConfig parse_seed(const YamlSection& c, bool cmrac) {
   return seed;
 }
 
-ident::Matrix<kN> parse_p0(const YamlSection& id, const Vec& theta0) {
-  const YamlSection p = id.section("p0");
-  const bool diagonal = p.has("diagonal"), structured = p.has("structured_prior");
-  if (diagonal == structured) p.fail("", "give exactly one of diagonal or structured_prior");
-  if (diagonal) {
-    const Vec d = vector4(p, "diagonal");
-    for (int i = 0; i < kN; ++i)
-      if (!(d(i) > 0.0)) p.fail("diagonal", "every element must be > 0 (a positive definite P0)");
-    p.finish();
-    return d.asDiagonal();
-  }
-  const YamlSection s = p.section("structured_prior");
-  control::StructuredPriorSpec spec;
-  spec.gain_sigma_rel = s.number_or("gain_sigma_rel", spec.gain_sigma_rel, Range::non_negative());
-  spec.dominant_pole_sigma = s.number_or("dominant_pole_sigma", spec.dominant_pole_sigma, Range::non_negative());
-  spec.other_sigma = s.number_or("other_sigma", spec.other_sigma, Range::positive());
-  spec.equation_noise_sigma = s.number("equation_noise_sigma", Range::positive());
-  s.finish();
-  p.finish();
-  try {
-    return control::structured_prior_covariance<false>(theta0, spec);
-  } catch (const std::invalid_argument& e) {
-    s.fail("", std::string(e.what()) + " (around identifier.theta0)");
-  }
-}
-
-Identifier::Config parse_identifier(const YamlSection& c) {
-  Identifier::Config id;
-  const YamlSection s = c.section("identifier");
-  id.kind = control::identifier_kind_from_string(s.choice_or("kind", "rls", {"rls", "riv", "sl"}));
-  const Vec theta0 = s.has("theta0") ? vector4(s, "theta0") : Vec::Zero();
-  id.min_excitation_ratio = s.number_or("min_excitation_ratio", 0.0, kUnitHalfOpen);
-  switch (id.kind) {
-    case control::IdentifierKind::rls: {
-      id.rls.forgetting = ident::forgetting_from_string(
-          s.choice_or("forgetting", "directional", {"none", "exponential", "directional"}));
-      if (id.rls.forgetting != ident::Forgetting::none)
-        id.rls.lambda = s.number_or("lambda", id.rls.lambda, Range::open_closed(0.0, 1.0));
-      id.rls.theta0 = theta0;
-      if (s.has("p0")) id.rls.p0 = parse_p0(s, theta0);
-      break;
-    }
-    case control::IdentifierKind::riv: {
-      id.riv.forgetting = ident::forgetting_from_string(s.choice_or("forgetting", "exponential", {"none", "exponential"}));
-      if (id.riv.forgetting != ident::Forgetting::none)
-        id.riv.lambda = s.number_or("lambda", id.riv.lambda, Range::open_closed(0.0, 1.0));
-      id.riv.theta0 = theta0;
-      if (s.has("p0")) id.riv.p0 = parse_p0(s, theta0);
-      const std::string src = s.choice_or("instruments", "external", {"external", "auxiliary_estimates"});
-      id.instruments.source =
-          src == "external" ? ident::InstrumentSource::external : ident::InstrumentSource::auxiliary_estimates;
-      break;
-    }
-    case control::IdentifierKind::sl: {
-      id.sl.theta0 = theta0;
-      if (const auto sl = s.section_if("sl")) {
-        id.sl.alpha = sl->number_or("alpha", id.sl.alpha, kZeroToTwo);
-        id.sl.beta = sl->number_or("beta", id.sl.beta, Range::positive());
-        sl->finish();
-      }
-      break;
-    }
-  }
-  s.finish();
-  return id;
-}
-
 template <class Law, class Config>
 void check_law(const YamlSection& c, const Config& cfg) {
   try {
@@ -203,8 +122,9 @@ void check_law(const YamlSection& c, const Config& cfg) {
 void describe_common(std::ostream& os, control::AdaptationForm form, const control::SecondOrderReferenceModel& m,
                      double k_p_sign, const control::SignalScaling& sc, const Vec& theta0) {
   const Eigen::IOFormat list(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
-  os << "  order: 2\n  form: " << control::to_string(form) << "\n  reference_model: {order: 2, a_m1: " << m.a_m1
-     << ", a_m2: " << m.a_m2 << ", k_m: " << m.k_m << ", b_m0: " << m.b_m0 << "}\n  k_p_sign: " << k_p_sign << "\n";
+  os << "  order: 2\n  form: " << control::to_string(form) << "\n";
+  describe_reference_model(os, m);
+  os << "  k_p_sign: " << k_p_sign << "\n";
   if (form == control::AdaptationForm::robust)
     os << "  scaling: {output_min: " << sc.output.min << ", output_max: " << sc.output.max
        << ", input_min: " << sc.input.min << ", input_max: " << sc.input.max << "}\n";
@@ -216,18 +136,15 @@ void describe_robust(std::ostream& os, const control::RobustLawConfig<kN>& r) {
   os << "  robust:\n    gamma: " << r.gamma << "\n    rho_min: " << r.rho_min << "\n    rho_max: " << r.rho_max
      << "\n    bounds: {lower: " << r.box.lower.transpose().format(list)
      << ", upper: " << r.box.upper.transpose().format(list) << "}\n    adaptation_decimation: "
-     << r.adaptation_decimation << "\n    leakage: {kind: "
-     << (r.leakage.kind == control::LeakageKind::none    ? "none"
-         : r.leakage.kind == control::LeakageKind::sigma ? "sigma"
-                                                         : "e_modification")
-     << ", rate: " << r.leakage.rate << "}\n    dead_zone: {absolute: " << r.dead_zone.absolute
-     << ", normalized: " << r.dead_zone.normalized << "}\n    freeze_on_saturation: "
-     << (r.freeze_on_saturation ? "true" : "false") << "\n";
+     << r.adaptation_decimation << "\n";
+  describe_leakage_and_dead_zone(os, r.leakage, r.dead_zone);
+  os << "    freeze_on_saturation: " << (r.freeze_on_saturation ? "true" : "false") << "\n";
 }
 
-void describe_seed(std::ostream& os, const control::SeedLawConfig& s) {
-  os << "  seed: {gamma: " << s.gamma << ", dead_zone: " << s.dead_zone << ", gamma_couple: " << s.gamma_couple
-     << "}\n";
+void describe_seed(std::ostream& os, const control::SeedLawConfig& s, bool cmrac) {
+  os << "  seed: {gamma: " << s.gamma << ", dead_zone: " << s.dead_zone;
+  if (cmrac) os << ", gamma_couple: " << s.gamma_couple;  // parse_seed reads it for CMRAC only
+  os << "}\n";
 }
 
 }  // namespace
@@ -260,7 +177,7 @@ control::CmracSecondOrderConfig<false> parse_cmrac_second_order(const YamlSectio
   m.scaling = common.scaling;
   if (common.theta0) m.theta0 = *common.theta0;
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
-  m.identifier = parse_identifier(c);
+  m.identifier = parse_identifier<Identifier>(c);
   if (m.form == control::AdaptationForm::robust) {
     m.robust = parse_robust(c, control::rho_sign(m.reference_model, m.k_p_sign));
     m.gamma_indirect = c.number_or("gamma_indirect", m.gamma_indirect, kZeroToTwo);
@@ -279,7 +196,7 @@ void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>&
     describe_robust(os, c.robust);
     os << "  gamma_rho: " << c.gamma_rho << "\n  rho0: " << c.rho0 << "\n";
   } else {
-    describe_seed(os, c.seed);
+    describe_seed(os, c.seed, false);
   }
 }
 
@@ -287,32 +204,13 @@ void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<false>
   const Eigen::IOFormat list(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
   describe_common(os, c.form, c.reference_model, c.k_p_sign, c.scaling, c.theta0);
   os << "  start_at_certainty_equivalence: " << (c.start_at_certainty_equivalence ? "true" : "false") << "\n";
-  const auto& id = c.identifier;
-  os << "  identifier:\n    kind: " << control::to_string(id.kind)
-     << "\n    min_excitation_ratio: " << id.min_excitation_ratio << "\n";
-  switch (id.kind) {
-    case control::IdentifierKind::rls:
-      os << "    forgetting: " << ident::to_string(id.rls.forgetting) << "\n    lambda: " << id.rls.lambda
-         << "\n    theta0: " << id.rls.theta0.transpose().format(list)
-         << "\n    p0_diagonal: " << id.rls.p0.diagonal().transpose().format(list) << "\n";
-      break;
-    case control::IdentifierKind::riv:
-      os << "    forgetting: " << ident::to_string(id.riv.forgetting) << "\n    lambda: " << id.riv.lambda
-         << "\n    theta0: " << id.riv.theta0.transpose().format(list)
-         << "\n    p0_diagonal: " << id.riv.p0.diagonal().transpose().format(list) << "\n    instruments: "
-         << (id.instruments.source == ident::InstrumentSource::external ? "external" : "auxiliary_estimates") << "\n";
-      break;
-    case control::IdentifierKind::sl:
-      os << "    theta0: " << id.sl.theta0.transpose().format(list) << "\n    sl: {alpha: " << id.sl.alpha
-         << ", beta: " << id.sl.beta << "}\n";
-      break;
-  }
+  describe_identifier<Identifier>(os, c.identifier);
   if (c.form == control::AdaptationForm::robust) {
     describe_robust(os, c.robust);
     os << "  gamma_indirect: " << c.gamma_indirect << "\n  b_p0_max: " << c.b_p0_max
        << "\n  freeze_on_lost_excitation: " << (c.freeze_on_lost_excitation ? "true" : "false") << "\n";
   } else {
-    describe_seed(os, c.seed);
+    describe_seed(os, c.seed, true);
   }
 }
 

@@ -46,7 +46,7 @@ controller:
     forgetting: directional
     lambda: 0.999
     theta0: [0.9, 0.1, 0]                               # [-a_p, b_p, c]
-    p0_diagonal: [1.0e6, 1.0e6, 1.0e6]
+    p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]}
   robust:
     gamma: 30                                           # half of the bound 2 / |b_p|max,pu = 60
     law_period_ticks: 10

@@ -322,5 +322,54 @@ TEST(ControllerSection, IdentifierCovarianceRules) {
                {"controller.identifier.forgetting", "exponential", "forgetting: directional"});
 }
 
+// P0 given as a full matrix (what --check-config prints for a structured
+// prior): 16 numbers, row-major, symmetric and positive definite.
+TEST(ControllerSection, IdentifierMatrixCovarianceRules) {
+  const std::string p0 = "structured_prior: {equation_noise_sigma: 3.0e-4}";
+  // diag(1, 2, 3, 4) with P(0,1) = P(1,0) = 0.5: symmetric positive definite.
+  const std::string spd = "matrix: [1, 0.5, 0, 0, 0.5, 2, 0, 0, 0, 0, 3, 0, 0, 0, 0, 4]";
+  const Profile p = parse_profile(kBase + replaced(kCmrac, p0, spd), kFile, {});
+  const auto* c = std::get_if<control::CmracSecondOrderConfig<false>>(&p.controller.law);
+  ASSERT_NE(c, nullptr);
+  EXPECT_DOUBLE_EQ(c->identifier.rls.p0(0, 1), 0.5);
+  EXPECT_DOUBLE_EQ(c->identifier.rls.p0(1, 0), 0.5);
+  EXPECT_DOUBLE_EQ(c->identifier.rls.p0(3, 3), 4.0);
+  // P(0,1) = 0.5 but P(1,0) = 0: not a covariance.
+  expect_error(replaced(kCmrac, p0, "matrix: [1, 0.5, 0, 0, 0, 2, 0, 0, 0, 0, 3, 0, 0, 0, 0, 4]"),
+               {"controller.identifier.p0.matrix", "symmetric", "matrix:"});
+  // [[1, 2], [2, 1]] in the top-left block has eigenvalues 3 and -1.
+  expect_error(replaced(kCmrac, p0, "matrix: [1, 2, 0, 0, 2, 1, 0, 0, 0, 0, 3, 0, 0, 0, 0, 4]"),
+               {"controller.identifier.p0.matrix", "positive definite", "matrix:"});
+  expect_error(replaced(kCmrac, p0, "matrix: [1, 0, 0, 1]"),
+               {"controller.identifier.p0.matrix", "16", "matrix:"});
+  expect_error(replaced(kCmrac, p0, p0 + "\n      diagonal: [1, 1, 1, 1]"),
+               {"controller.identifier.p0", "exactly one of diagonal, matrix or structured_prior", "structured_prior: {"});
+}
+
+// The first-order identifier reads the same keys as the second-order one; the
+// structured prior, built from a second-order model, is refused with its reason.
+TEST(ControllerSection, FirstOrderIdentifierSharesTheKeys) {
+  const std::string file = std::string(CMRACD_PROFILES_DIR) + "/air_heater_sim.yaml";
+  const Profile p = load_profile(file, {"controller.identifier.p0={matrix: [4, 1, 0, 1, 4, 0, 0, 0, 4]}"});
+  const auto* c = std::get_if<control::CmracFirstOrderConfig<true>>(&p.controller.law);
+  ASSERT_NE(c, nullptr);
+  EXPECT_DOUBLE_EQ(c->identifier.rls.p0(0, 1), 1.0);
+  EXPECT_DOUBLE_EQ(c->identifier.rls.p0(2, 2), 4.0);
+  try {
+    (void)load_profile(file, {"controller.identifier.p0={structured_prior: {equation_noise_sigma: 0.001}}"});
+    ADD_FAILURE() << "a structured prior was accepted for the first-order identifier";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "controller.identifier.p0.structured_prior") << e.what();
+    EXPECT_NE(e.rule().find("only for the second-order identifier"), std::string::npos) << e.what();
+  }
+  try {
+    (void)load_profile(file, {"controller.identifier.p0_diagonal=[1, 1, 1]"});
+    ADD_FAILURE() << "the old p0_diagonal key was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key_path(), "controller.identifier.p0_diagonal") << e.what();
+    EXPECT_NE(e.rule().find("unknown key"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace cmracd::config
