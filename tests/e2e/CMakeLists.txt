@@ -22,3 +22,42 @@ add_test(NAME e2e.missing_profile_exits_2 COMMAND ${expect} 2 "cannot open" $<TA
 add_test(NAME e2e.check_config COMMAND ${expect} 0 "" $<TARGET_FILE:cmracd>
          --config ${profiles}/air_heater_sim.yaml --check-config)
 set_tests_properties(e2e.air_heater_sim e2e.water_brake_sim PROPERTIES TIMEOUT 300)
+
+# --check-config prints a profile that runs exactly like the original: the
+# two logs must be byte-identical. The shipped sim profiles, and overrides that
+# reach every describe path (each identifier and P0 form, seed forms, leakage,
+# dead zones, PI, MRAC, each program kind with its own keys, a rate limit).
+set(roundtrip ${CMAKE_CURRENT_SOURCE_DIR}/resolved_roundtrip.sh)
+set(heater ${profiles}/air_heater_sim.yaml)
+set(brake ${profiles}/water_brake_sim.yaml)
+add_test(NAME e2e.resolved.air_heater_sim COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200)
+add_test(NAME e2e.resolved.water_brake_sim COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2)
+add_test(NAME e2e.resolved.water_brake_sim_gain_change COMMAND ${roundtrip} $<TARGET_FILE:cmracd>
+         ${profiles}/water_brake_sim_gain_change.yaml 2)
+add_test(NAME e2e.resolved.heater_sl COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
+         --set "controller.identifier={kind: sl, theta0: [0.9, 0.1, 0], sl: {alpha: 0.5, beta: 2}}")
+add_test(NAME e2e.resolved.heater_riv_matrix_p0 COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
+         --set "controller.identifier={kind: riv, forgetting: none, theta0: [0.9, 0.1, 0], p0: {matrix: [1e6, 1, 0, 1, 1e6, 0, 0, 0, 1e6]}, instruments: auxiliary_estimates}")
+add_test(NAME e2e.resolved.heater_leakage_dead_zone COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
+         --set "controller.robust.leakage={kind: sigma, rate: 1.0e-5, prior: [0, 0.1, 0]}"
+         --set "controller.robust.dead_zone={absolute: 0.001}")
+add_test(NAME e2e.resolved.heater_seed_cmrac COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
+         --set "controller={type: cmrac, order: 1, offset: false, form: seed, reference_model: {order: 1, time_constant_s: 20}, theta0: [0, 0.1], identifier: {kind: rls, theta0: [0.9, 0.1], forgetting: none}, seed: {gamma: 1.0e-4, dead_zone: 0.1, gamma_couple: 0.5}}")
+add_test(NAME e2e.resolved.heater_seed_mrac COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
+         --set "controller={type: mrac, order: 1, offset: true, form: seed, reference_model: {order: 1, time_constant_s: 20}, theta0: [0, 0.1, 0], seed: {gamma: 1.0e-4, dead_zone: 0.1}}")
+add_test(NAME e2e.resolved.brake_riv_structured_prior COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "controller.identifier={kind: riv, theta0: [1.699, -0.6996, 0.003194, -0.002584], p0: {structured_prior: {equation_noise_sigma: 3.0e-4}}}")
+add_test(NAME e2e.resolved.brake_e_modification COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "controller.robust.leakage={kind: e_modification, rate: 0.01}"
+         --set "controller.robust.dead_zone={normalized: 0.01}")
+add_test(NAME e2e.resolved.brake_pi COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "controller={type: pi, kp: 0.001, ki_per_s: 0.01, reference_model: {order: 1, time_constant_s: 0.1}}")
+add_test(NAME e2e.resolved.brake_seed_mrac COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "controller={type: mrac, order: 2, form: seed, reference_model: {order: 2, poles: [0.7, 0.99], b_m0: 0}, theta0: [1, 0, 0, 0], seed: {gamma: 1.0e-9, dead_zone: 50}}")
+add_test(NAME e2e.resolved.brake_seed_cmrac_sl COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "controller={type: cmrac, order: 2, form: seed, reference_model: {order: 2, poles: [0.7, 0.99], b_m0: 0}, theta0: [1, 0, 0, 0], identifier: {kind: sl, theta0: [1, 1, 1, 1]}, seed: {gamma: 1.0e-6, dead_zone: 0, gamma_couple: 0.1}}")
+add_test(NAME e2e.resolved.brake_prbs COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "reference.program={kind: prbs, offset: 2000, amplitude: 500, hold_s: 0.2, seed: 7}")
+add_test(NAME e2e.resolved.brake_chirp_rate_limit COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
+         --set "reference.program={kind: chirp, offset: 2000, amplitude: 500, period_s: 1, f0_hz: 0.1, f1_hz: 2, start_s: 0.5}"
+         --set output.rate_limit_per_s=20)
