@@ -1,6 +1,7 @@
 // `controller.identifier:` for every CMRAC (keys: docs/configuration_controller.md).
 #include "config/identifier_section.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -125,6 +126,8 @@ typename Identifier::Config parse_identifier(const YamlSection& controller) {
         id.riv.lambda = s.number_or("lambda", id.riv.lambda, Range::open_closed(0.0, 1.0));
       id.riv.theta0 = theta0;
       if (s.has("p0")) id.riv.p0 = parse_p0<Identifier>(s, theta0);
+      id.riv.bootstrap_ls_updates =
+          static_cast<std::uint64_t>(s.integer_or("bootstrap_ls_updates", 0, 0, 1000000000L));
       const std::string src = s.choice_or("instruments", "external", {"external", "auxiliary_estimates"});
       id.instruments.source =
           src == "external" ? ident::InstrumentSource::external : ident::InstrumentSource::auxiliary_estimates;
@@ -163,7 +166,7 @@ void describe_identifier(std::ostream& os, const typename Identifier::Config& id
       list(os, id.riv.theta0);
       os << "\n";
       describe_p0(os, id.riv.p0);
-      os << "    instruments: "
+      os << "    bootstrap_ls_updates: " << id.riv.bootstrap_ls_updates << "\n    instruments: "
          << (id.instruments.source == ident::InstrumentSource::external ? "external" : "auxiliary_estimates") << "\n";
       break;
     case control::IdentifierKind::sl:

@@ -11,6 +11,7 @@
 // is refused here at configure time. The instrument vector v comes from an
 // InstrumentBuilder (instrument_builder.hpp).
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "ident/covariance_guard.hpp"
@@ -30,6 +31,17 @@ struct RivConfig {
   double lambda = 0.99;
   Vector<N> theta0 = Vector<N>::Zero();
   Matrix<N> p0 = 1000.0 * Matrix<N>::Identity();
+  // The first `bootstrap_ls_updates` applied updates use v = phi, i.e. they
+  // are recursive least squares: they turn a large, uninformative P0 into a
+  // symmetric positive-definite estimate of (sum phi phi^T)^-1 before the
+  // instruments take over (starting IV from LS is Soederstroem & Stoica's
+  // advice, "System Identification", ch. 8). Without it, one instrumental
+  // update from P0 = p I leaves P ~ p (I - v phi^T / phi^T v), a scaled
+  // oblique projector, and lambda + phi^T P v of the next, nearly parallel
+  // regressor is ~ p * (noise): it sits near zero or below and the guard
+  // skips every later update (measured: the heater's CMRAC-RIV froze after
+  // its first update). 0 = plain RIV from the start, as seed eq. 2.72-2.74.
+  std::uint64_t bootstrap_ls_updates = 0;
   CovarianceGuardConfig guard{};
   ExcitationConfig excitation{};
 };
@@ -82,7 +94,8 @@ class Riv {
     update_excitation(s.excitation, config_.excitation, phi);
 
     const double lambda = config_.forgetting == Forgetting::exponential ? config_.lambda : 1.0;
-    const Vector<N> p_v = s.p * v;
+    const bool bootstrapping = s.counters.applied < config_.bootstrap_ls_updates;
+    const Vector<N> p_v = s.p * (bootstrapping ? phi : v);
     const Eigen::Matrix<double, 1, N> phi_p = phi.transpose() * s.p;
     const double denominator = lambda + phi.dot(p_v);
     bool ok = denominator > kMinRivDenominator;

@@ -37,6 +37,24 @@ TEST(Riv, NonPositiveDenominatorIsSkipped) {
   EXPECT_EQ(s.counters.guard_skips, 1u);
 }
 
+TEST(Riv, BootstrapUpdatesAreLeastSquaresThenTheInstrumentsTakeOver) {
+  auto c = config();
+  c.bootstrap_ls_updates = 1;
+  const Riv<2> riv(c);
+  auto s = riv.initial_state();
+  // Update 1 uses v = phi = [1, 0] although v = [-1, 0] is given (which plain
+  // RIV skips, see above): d = 1 + 10 = 11, K = [10/11, 0], theta1 = 2 * 10/11,
+  // P11 = 10 - (10/11) 10 = 10/11.
+  EXPECT_EQ(riv.update(s, Vector<2>{1.0, 0.0}, Vector<2>{-1.0, 0.0}, 2.0).status, UpdateStatus::applied);
+  EXPECT_NEAR(s.theta(0), 20.0 / 11.0, 1e-14);
+  EXPECT_NEAR(s.p(0, 0), 10.0 / 11.0, 1e-14);
+  // Update 2 is instrumental, v = [-1, 0]: d = 1 - 10/11 = 1/11, K = -(10/11) / (1/11) = -10,
+  // eps = 2 - 20/11 = 2/11, theta1 = 20/11 - 10 * 2/11 = 0, P11 = 10/11 + 10 * 10/11 = 10.
+  EXPECT_EQ(riv.update(s, Vector<2>{1.0, 0.0}, Vector<2>{-1.0, 0.0}, 2.0).status, UpdateStatus::applied);
+  EXPECT_NEAR(s.theta(0), 0.0, 1e-13);
+  EXPECT_NEAR(s.p(0, 0), 10.0, 1e-12);
+}
+
 TEST(Riv, RefusesDirectionalForgetting) {
   auto c = config();
   c.forgetting = Forgetting::directional;
