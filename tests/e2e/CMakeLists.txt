@@ -61,3 +61,9 @@ add_test(NAME e2e.resolved.brake_prbs COMMAND ${roundtrip} $<TARGET_FILE:cmracd>
 add_test(NAME e2e.resolved.brake_chirp_rate_limit COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2
          --set "reference.program={kind: chirp, offset: 2000, amplitude: 500, period_s: 1, f0_hz: 0.1, f1_hz: 2, start_s: 0.5}"
          --set output.rate_limit_per_s=20)
+
+# CMRAC-RIV on the heater with the least-squares bootstrap (ident/riv.hpp):
+# measured RMS e_c 0.092 over 600 s; without the bootstrap its estimates froze
+# after the first update and the RMS was 0.43, so 0.2 tells the two apart.
+add_test(NAME e2e.air_heater_sim_riv_bootstrap COMMAND ${run} $<TARGET_FILE:cmracd> ${profiles}/air_heater_sim.yaml 600 2400 0.2
+         --set "controller.identifier={kind: riv, theta0: [0.9, 0.1, 0], p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]}, bootstrap_ls_updates: 20}")
