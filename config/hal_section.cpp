@@ -7,13 +7,11 @@
 #include "config/channel_section.hpp"
 #include "config/hal_field_mapping.hpp"
 #include "config/sim_section.hpp"
+#include "config/socketcan_section.hpp"
 
 namespace cmracd::config {
 
 namespace {
-
-const char* kSocketCanUnavailable =
-    "the SocketCAN driver is not available in this build (a later issue adds it); use sim or null_driver";
 
 DriverKind read_driver(const YamlSection& hal) {
   const std::vector<std::string> kinds = {to_string(DriverKind::sim), to_string(DriverKind::null),
@@ -77,18 +75,19 @@ const char* to_string(DriverKind k) {
 HalSelection parse_hal(const YamlSection& hal, double loop_period_s) {
   HalSelection out;
   out.driver = read_driver(hal);
-  if (out.driver == DriverKind::socketcan) hal.fail("driver", kSocketCanUnavailable);
   const std::optional<YamlSection> sim = hal.section_if("sim");
   const std::optional<YamlSection> null_driver = hal.section_if(to_string(DriverKind::null));
-  // No socketcan: keys can be checked yet, so none are accepted.
-  if (hal.has("socketcan")) hal.fail("socketcan", kSocketCanUnavailable);
+  const std::optional<YamlSection> socketcan = hal.section_if(to_string(DriverKind::socketcan));
   hal.finish();  // a misspelt section first: it would otherwise surface as a missing one
 
   if (out.driver == DriverKind::sim && !sim) hal.fail("sim", "is required when driver is sim (a mapping)");
   if (out.driver == DriverKind::null && !null_driver)
     hal.fail("null_driver", "is required when driver is null_driver (a mapping)");
+  if (out.driver == DriverKind::socketcan && !socketcan)
+    hal.fail("socketcan", "is required when driver is socketcan (a mapping)");
   if (sim) out.sim = parse_sim(*sim, loop_period_s);
   if (null_driver) out.null_driver = parse_null_driver(*null_driver);
+  if (socketcan) out.socketcan = parse_socketcan(*socketcan);
   return out;
 }
 

@@ -6,6 +6,7 @@
 //     driver: sim               # sim | null_driver | socketcan
 //     sim:         {preset: air_heater, seed: 1, plant: {...}, ...}
 //     null_driver: {inputs: [...], outputs: [...]}
+//     socketcan:   {interface: can0, inputs: [...], outputs: [...]}   (socketcan_section.hpp)
 //
 // Why `null_driver` and not `null`: YAML reads a bare `null` as "no value",
 // so neither `driver: null` nor a `null:` key survives parsing as text.
@@ -18,6 +19,7 @@
 
 #include "config/yaml_section.hpp"
 #include "hal/null_driver.hpp"
+#include "hal/socketcan/socketcan_driver.hpp"
 #include "hal/sim/sim_driver.hpp"
 
 namespace cmracd::config {
@@ -33,8 +35,8 @@ struct HalSelection {
   hal::sim::SimDriverConfig sim;
   // Valid when driver == null (or when a null_driver: section was present).
   hal::NullDriverConfig null_driver;
-  // socketcan: not available yet; parse_hal rejects it (a later issue adds
-  // hal/socketcan/ and its config here).
+  // Valid when driver == socketcan (or when a socketcan: section was present).
+  hal::socketcan::SocketCanDriverConfig socketcan;
 };
 
 // Reads and finishes `hal` and everything below it. Every value is checked

@@ -166,6 +166,48 @@ YAML::Node null_section(const hal::NullDriverConfig& c) {
   return n;
 }
 
+// A frame: as the profile writes it, on one line, the id in hex as a CAN
+// database lists it (0x181 reads back as the same integer).
+YAML::Node can_frame_node(const hal::socketcan::CanSignal& s) {
+  char id[16];
+  std::snprintf(id, sizeof id, "0x%X", static_cast<unsigned>(s.id));
+  YAML::Node n;
+  n["id"] = std::string(id);
+  n["extended"] = s.extended;
+  n["dlc"] = static_cast<int>(s.dlc);
+  n["start_byte"] = static_cast<int>(s.start_byte);
+  n["length"] = static_cast<int>(s.length);
+  n["endian"] = hal::socketcan::to_string(s.endian);
+  n["signed"] = s.is_signed;
+  YAML::Node c;
+  c["factor"] = num(s.factor);
+  c["offset"] = num(s.offset);
+  n["counts_to_raw"] = c;
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+YAML::Node socketcan_section(const hal::socketcan::SocketCanDriverConfig& c) {
+  YAML::Node n;
+  n["interface"] = c.interface;
+  n["max_frames_per_tick"] = c.max_frames_per_tick;
+  n["inputs"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const auto& in : c.inputs) {
+    YAML::Node m = input_channel(in.channel);
+    m["frame"] = can_frame_node(in.frame);
+    n["inputs"].push_back(m);
+  }
+  n["outputs"] = YAML::Node(YAML::NodeType::Sequence);
+  for (const auto& out : c.outputs) {
+    YAML::Node m = output_channel(out.channel);
+    m["frame"] = can_frame_node(out.frame);
+    n["outputs"].push_back(m);
+  }
+  for (const char* list : {"inputs", "outputs"})
+    if (n[list].size() == 0) n[list].SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
 }  // namespace
 
 YAML::Node hal_to_yaml(const HalSelection& h) {
@@ -173,6 +215,7 @@ YAML::Node hal_to_yaml(const HalSelection& h) {
   n["driver"] = to_string(h.driver);
   if (h.driver == DriverKind::sim) n["sim"] = sim_section(h.sim);
   if (h.driver == DriverKind::null) n["null_driver"] = null_section(h.null_driver);
+  if (h.driver == DriverKind::socketcan) n["socketcan"] = socketcan_section(h.socketcan);
   return n;
 }
 

@@ -8,6 +8,7 @@
 #include "control/pi_controller.hpp"
 #include "hal/null_driver.hpp"
 #include "hal/sim/sim_driver.hpp"
+#include "hal/socketcan/socketcan_driver.hpp"
 
 namespace cmracd::daemon {
 
@@ -22,7 +23,9 @@ Bench make_bench(const config::Profile& p) {
     }
     case config::DriverKind::null: b.driver = std::make_unique<hal::NullDriver>(p.hal.null_driver); break;
     case config::DriverKind::socketcan:
-      throw config::ConfigError(p.file, 0, "hal.driver", "the SocketCAN driver is not available in this build");
+      // Opens nothing here: activate() opens the interface (or says why not).
+      b.driver = std::make_unique<hal::socketcan::SocketCanDriver>(p.hal.socketcan);
+      break;
   }
   return b;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Builds the run's parts from a validated profile, once, at configure time:
-// the HAL driver (sim, null; SocketCAN is refused with a clear message until
-// it exists), the controller slot, and the pipeline configuration with the
+// the HAL driver (sim, null or SocketCAN; none is opened here), the
+// controller slot, and the pipeline configuration with the
 // channel names resolved to indices.
 #include <memory>
 

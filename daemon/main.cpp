@@ -45,7 +45,7 @@ int run(const cmracd::daemon::CommandLine& cli) {
         cli.log_file, daemon::CsvColumns{bench.truth != nullptr, n.parameters, n.estimates, n.closed_loop_errors}, *ring);
   }
   if (bench.driver->activate() != hal::HalStatus::ok && !bench.driver->active()) {
-    std::cerr << "cmracd: the HAL driver could not be activated\n";
+    std::cerr << "cmracd: the HAL driver could not be activated: " << bench.driver->activation_error() << "\n";
     return 1;
   }
   daemon::PipelineConfig run_config = pipeline_config;

@@ -386,16 +386,18 @@ TEST(HalSectionErrors, BadChoice) {
   EXPECT_NE(e.rule().find("the null driver is spelled null_driver"), std::string::npos) << e.rule();
 }
 
-TEST(HalSectionErrors, SocketCanIsNotAvailableInThisBuild) {
+TEST(HalSectionErrors, SocketCanNeedsItsSectionAndItIsValidatedWhenPresent) {
+  // The driver's keys are tested in socketcan_section_test.cpp; here: the hal: level.
   const std::string text = "loop: {period_s: 0.001}\nhal:\n  driver: socketcan\n  sim: {preset: water_brake}\n";
   const ConfigError e = parse_error(text, 1e-3);
   EXPECT_EQ(e.file(), kFile);
-  EXPECT_EQ(e.line(), 3);
-  EXPECT_EQ(e.key_path(), "hal.driver");
-  EXPECT_NE(e.rule().find("SocketCAN driver is not available in this build"), std::string::npos) << e.rule();
+  EXPECT_EQ(e.key_path(), "hal.socketcan");
+  EXPECT_EQ(e.rule(), "is required when driver is socketcan (a mapping)");
+  // A socketcan: section next to the selected sim is validated too.
   const ConfigError s = parse_error("hal:\n  driver: sim\n  sim: {preset: water_brake}\n  socketcan: {bus: can0}\n", 1e-3);
-  EXPECT_EQ(s.key_path(), "hal.socketcan");
+  EXPECT_EQ(s.key_path(), "hal.socketcan.bus");
   EXPECT_EQ(s.line(), 4);
+  EXPECT_EQ(s.rule().rfind("unknown key", 0), 0u) << s.rule();
 }
 
 TEST(HalSectionErrors, MissingRequiredPieces) {
@@ -542,6 +544,42 @@ TEST(HalSectionWriter, TheResolvedSectionParsesToTheSameStructs) {
   ASSERT_EQ(again.null_driver.outputs.size(), 1u);
   EXPECT_EQ(again.null_driver.outputs[0].safe_value, 0.5);
   expect_same(again.null_driver.outputs[0].scaling, hal::LinearScaling::volts(-1, 1));
+
+  // SocketCAN: every frame key written back (ids in hex), the same structs again.
+  const HalSelection can = parse(
+      "hal: {driver: socketcan, socketcan: {interface: vcan0, max_frames_per_tick: 7, inputs: [{name: y, "
+      "scaling: {kind: load_cell_0_10v}, stale_timeout_s: 0.003, frame: {id: 0x181, dlc: 6, start_byte: 4, length: 2, "
+      "endian: big, signed: true, counts_to_raw: {factor: 0.000305, offset: -0.25}}}], outputs: [{name: u, "
+      "scaling: {kind: percent_to_0_10v}, safe_value: 12.5, frame: {id: 0x1FFFFFFF, extended: true, dlc: 4, "
+      "length: 4, counts_to_raw: {factor: 0.1}}}]}}",
+      1e-3);
+  const HalSelection can_again = round_trip(can, 1e-3);
+  ASSERT_EQ(can_again.driver, DriverKind::socketcan);
+  const auto& a = can_again.socketcan;
+  const auto& b = can.socketcan;
+  EXPECT_EQ(a.interface, "vcan0");
+  EXPECT_EQ(a.max_frames_per_tick, 7);
+  ASSERT_EQ(a.inputs.size(), 1u);
+  ASSERT_EQ(a.outputs.size(), 1u);
+  EXPECT_EQ(a.inputs[0].channel.name, "y");
+  expect_same(a.inputs[0].channel.scaling, b.inputs[0].channel.scaling);
+  EXPECT_EQ(a.inputs[0].channel.stale_timeout_s, 0.003);
+  for (const auto& [x, y] : {std::pair{a.inputs[0].frame, b.inputs[0].frame}, std::pair{a.outputs[0].frame, b.outputs[0].frame}}) {
+    EXPECT_EQ(x.id, y.id);
+    EXPECT_EQ(x.extended, y.extended);
+    EXPECT_EQ(x.dlc, y.dlc);
+    EXPECT_EQ(x.start_byte, y.start_byte);
+    EXPECT_EQ(x.length, y.length);
+    EXPECT_EQ(x.endian, y.endian);
+    EXPECT_EQ(x.is_signed, y.is_signed);
+    EXPECT_EQ(x.factor, y.factor);
+    EXPECT_EQ(x.offset, y.offset);
+  }
+  EXPECT_EQ(a.inputs[0].frame.factor, 0.000305);
+  EXPECT_EQ(a.outputs[0].frame.id, 0x1FFFFFFFu);
+  EXPECT_TRUE(a.outputs[0].frame.extended);
+  EXPECT_EQ(a.outputs[0].channel.safe_value, 12.5);
+  expect_same(a.outputs[0].channel.scaling, hal::LinearScaling::percent_to_0_10v());
 }
 
 // --- --set ------------------------------------------------------------------
@@ -571,7 +609,7 @@ TEST(HalSectionOverrides, ABadOverrideIsRejectedByTheSameRule) {
   EXPECT_EQ(e.key_path(), "hal.sim.sensor.coloured_pole");
   EXPECT_EQ(e.rule(), "must be in (-1, 1), got -1");
   const ConfigError s = expect_error([&] { (void)parse(kBrake, 1e-3, {"hal.driver=socketcan"}); });
-  EXPECT_EQ(s.key_path(), "hal.driver");
+  EXPECT_EQ(s.key_path(), "hal.socketcan");  // switching needs the driver's section, as for null_driver
 }
 
 }  // namespace

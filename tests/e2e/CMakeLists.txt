@@ -67,3 +67,16 @@ add_test(NAME e2e.resolved.brake_chirp_rate_limit COMMAND ${roundtrip} $<TARGET_
 # after the first update and the RMS was 0.43, so 0.2 tells the two apart.
 add_test(NAME e2e.air_heater_sim_riv_bootstrap COMMAND ${run} $<TARGET_FILE:cmracd> ${profiles}/air_heater_sim.yaml 600 2400 0.2
          --set "controller.identifier={kind: riv, theta0: [0.9, 0.1, 0], p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]}, bootstrap_ls_updates: 20}")
+
+# The hardware (SocketCAN) profiles: --check-config needs no bus and exits 0;
+# a run where the interface cannot be opened exits 1 (a runtime failure, not
+# a configuration error) and says which SocketCAN step failed. CI's kernel has
+# no CAN at all (socket(AF_CAN) fails with EAFNOSUPPORT); the text checked is
+# the part every failed open step shares.
+foreach(hw water_brake air_heater)
+  add_test(NAME e2e.check_config.${hw} COMMAND ${expect} 0 "" $<TARGET_FILE:cmracd>
+           --config ${profiles}/${hw}.yaml --check-config)
+  add_test(NAME e2e.socketcan_unavailable_exits_1.${hw} COMMAND ${expect} 1
+           "the HAL driver could not be activated: SocketCAN: " $<TARGET_FILE:cmracd>
+           --config ${profiles}/${hw}.yaml --clock virtual --duration 1)
+endforeach()

@@ -1,0 +1,95 @@
+# The water brake (seed §1.3, §3.1.4) at 1 ms on real hardware: a CANopen-style analogue I/O
+# module on can0 (node 1) reads the load-cell amplifier and drives the E/P valve.
+#
+# Everything below except hal: is a copy of water_brake_sim.yaml, so that the controller tuned in
+# simulation is the one that runs on the bench. KEEP controller:, loop:, reference:, output:, log:
+# and summary: THE SAME AS water_brake_sim.yaml when either changes (tests/config checks it).
+# The channel names and scalings are the sim preset's (hal/sim/bench_presets.cpp), so the loop sees
+# the same engineering units on both HALs.
+#
+# Bus: 1 Mbit/s; the module sends TPDO1 (0x181) every 1 ms (event timer) and takes RPDO1 (0x201).
+# One 8-byte frame is about 0.13 ms of bus time: two frames per 1 ms tick use about a quarter of it.
+# Without CAN in the kernel, or without can0, the run exits 1 and says which step failed;
+# --check-config needs no bus.
+
+profile: water_brake
+
+loop:
+  period_s: 0.001
+  measured_channel: torque_nm
+  actuator_channel: valve_cmd_v
+
+hal:
+  driver: socketcan
+  socketcan:
+    interface: can0
+    max_frames_per_tick: 64     # a burst after a bus hiccup is drained over a few ticks, never waited for
+    inputs:
+      # Load-cell amplifier 0-10 V = 0-5000 Nm on analogue input 1: TPDO1 bytes 0-1, signed 16 bit,
+      # 1 mV per count (the module reads -10..+10 V, so a little below zero is still a number).
+      - name: torque_nm
+        scaling: {kind: load_cell_0_10v, full_scale_nm: 5000, tolerance_raw: 0.1}   # 0.1 V = 50 Nm of noise
+        stale_timeout_s: 0.005  # a missing frame is held (stale) for up to 5 ms, then the channel is a fault
+        frame: {id: 0x181, dlc: 8, start_byte: 0, length: 2, endian: little, signed: true,
+                counts_to_raw: {factor: 0.001, offset: 0}}
+    outputs:
+      # E/P valve command 0-10 V (= 0-100 % valve opening) on analogue output 1: RPDO1 bytes 0-1,
+      # unsigned 16 bit, 1 mV per count. The channel stays in volts (valve_cmd_v) because the
+      # controller, output: limits and the sim profile all work in volts.
+      # Safe value 0 V: the fill (inlet) valve closed, so the brake drains to minimum fill and
+      # absorbs almost no torque: a water brake's safe state is empty, never full (a full brake
+      # can stall or overspeed-trip the engine when the loop stops). If your valve acts on the
+      # drain side instead (open = empty), the safe value is the one that opens it fully.
+      - name: valve_cmd_v
+        scaling: {kind: volts, min_v: 0, max_v: 10}
+        safe_value: 0
+        frame: {id: 0x201, dlc: 2, start_byte: 0, length: 2, endian: little, signed: false,
+                counts_to_raw: {factor: 0.001, offset: 0}}
+
+reference:
+  program:
+    kind: staircase
+    period_s: 2               # dwell per level
+    levels: [1000, 2000, 3000, 4000, 3000, 2000,
+             1000, 2000, 3000, 4000, 3000, 2000,
+             1000, 2000, 3000, 4000, 3000, 2000,
+             1000, 2000, 3000, 4000, 3000, 2000,
+             1000, 2000, 3000, 4000, 3000, 2000]
+  prefilter_time_constant_s: 0.25
+
+controller:
+  type: cmrac
+  order: 2
+  form: robust
+  # The plant's own fast pole 0.70 and a dominant pole exp(-1 ms / 0.1 s); unity DC gain.
+  reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}
+  scaling: {output_min: 0, output_max: 5000, input_min: 0, input_max: 10}
+  k_p_sign: 1
+  start_at_certainty_equivalence: true   # theta(0) = theta* of identifier.theta0
+  identifier:
+    kind: rls
+    forgetting: directional
+    lambda: 0.95              # per 20-ms adaptation block: memory ~0.4 s
+    # The nominal per-unit ARX model [-a_p1, -a_p2, k_p, k_p b_p0] (B / 500 over 0-5000 Nm, 0-10 V).
+    theta0: [1.699, -0.6996, 0.003194, -0.002584]
+    p0:
+      structured_prior: {equation_noise_sigma: 3.0e-4}   # ~3 sigma_v / M, sigma_v = 0.2 % FS, M = 20
+  robust:
+    gamma: 0.4
+    rho_min: 0.05
+    rho_max: 4                # gamma * rho_max = 1.6 < 2
+    bounds:
+      lower: [0.05, -2, -50, -50]
+      upper: [20, 2, 50, 50]
+    adaptation_decimation: 20
+  gamma_indirect: 0.05
+
+output:
+  min: 0
+  max: 10
+
+log:
+  decimation: 10
+
+summary:
+  warmup_s: 2

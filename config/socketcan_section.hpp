@@ -1,0 +1,29 @@
+#pragma once
+// `hal.socketcan:` onto hal::socketcan::SocketCanDriverConfig (every key:
+// docs/configuration_hal.md "hal.socketcan"). Channels are read as every
+// driver's are (channel_section.hpp), plus where each sits in a CAN frame:
+//
+//   socketcan:
+//     interface: can0
+//     max_frames_per_tick: 64
+//     inputs:
+//       - name: torque_nm
+//         scaling: {kind: load_cell_0_10v, full_scale_nm: 5000}
+//         stale_timeout_s: 0.005
+//         frame: {id: 0x181, dlc: 8, start_byte: 0, length: 2, endian: little, signed: false,
+//                 counts_to_raw: {factor: 0.001, offset: 0}}   # 1 mV per count
+//     outputs:
+//       - {name: valve_cmd_v, scaling: {...}, safe_value: 0, frame: {id: 0x201, ...}}
+#include "config/yaml_section.hpp"
+#include "hal/socketcan/socketcan_driver.hpp"
+
+namespace cmracd::config {
+
+// Reads and finishes the section, then validates the result with hal's own
+// rules (the driver is constructed once, nothing is opened): a bad CAN
+// layout (id range, bytes beyond the DLC, overlapping outputs) is reported
+// at its YAML key. Throws ConfigError. Written back by hal_to_yaml()
+// (hal_section_writer.cpp).
+hal::socketcan::SocketCanDriverConfig parse_socketcan(const YamlSection& s);
+
+}  // namespace cmracd::config
