@@ -51,6 +51,21 @@ void RunSummary::add(double t_s, double setpoint, double y, double e_c, bool lim
   }
 }
 
+void RunSummary::add_actuation(double t_s, double u) {
+  if (!std::isfinite(u)) return;
+  if (have_u_ && t_s >= config_.warmup_s) {
+    const double du = u - u_prev_;
+    u_step_sum_sq_ += du * du;
+    ++u_steps_;
+  }
+  u_prev_ = u;
+  have_u_ = true;
+}
+
+double RunSummary::u_step_rms() const {
+  return u_steps_ ? std::sqrt(u_step_sum_sq_ / static_cast<double>(u_steps_)) : 0.0;
+}
+
 void RunSummary::close_step(double t_s) {
   StepResponse& s = steps_[static_cast<std::size_t>(n_steps_)];
   const double size = std::fabs(s.r_to - s.r_from);
@@ -87,6 +102,7 @@ std::string RunSummary::to_json(const Extra& x) const {
   j += "  \"iae\": " + num(iae_) + ",\n";
   j += "  \"max_abs_error\": " + num(max_abs_) + ",\n";
   j += "  \"saturated_fraction\": " + num(saturated_fraction()) + ",\n";
+  j += "  \"u_step_rms\": " + num(u_step_rms()) + ",\n";
   j += "  \"steps_seen\": " + std::to_string(steps_seen_) + ",\n";
   j += "  \"steps\": [";
   for (int i = 0; i < n_steps_; ++i) {
@@ -107,10 +123,11 @@ std::string RunSummary::to_text(const Extra& x) const {
   char b[512];
   std::snprintf(b, sizeof b,
                 "ticks %llu (%.3f s simulated, %.3f s wall), dropped log records %llu\n"
-                "e_c after %.3g s warm-up: RMS %.6g, IAE %.6g, max |e_c| %.6g; saturated %.2f %% of ticks\n",
+                "e_c after %.3g s warm-up: RMS %.6g, IAE %.6g, max |e_c| %.6g; saturated %.2f %% of ticks; "
+                "RMS u step %.4g per tick\n",
                 static_cast<unsigned long long>(ticks_), x.simulated_s, x.wall_time_s,
                 static_cast<unsigned long long>(x.dropped_records), config_.warmup_s, rms_error(), iae_, max_abs_,
-                100.0 * saturated_fraction());
+                100.0 * saturated_fraction(), u_step_rms());
   std::string t = b;
   for (int i = 0; i < n_steps_; ++i) {
     const auto& s = steps_[static_cast<std::size_t>(i)];

@@ -34,12 +34,18 @@ class RunSummary {
   // One tick. setpoint is the raw program value (steps are detected on it);
   // y the measured output; e_c the control error.
   void add(double t_s, double setpoint, double y, double e_c, bool limited, const double* theta, int n_theta);
+  // The value applied to the actuator this tick (engineering units). Its
+  // tick-to-tick steps after the warm-up measure actuator activity: what a
+  // controller feeds of the sensor noise to the valve (wear), the price a
+  // high-gain PI pays for its tracking.
+  void add_actuation(double t_s, double u);
   void finish(double t_end_s);  // closes the last step
 
   std::uint64_t ticks() const { return ticks_; }
   double rms_error() const;
   double iae() const { return iae_; }
   double max_abs_error() const { return max_abs_; }
+  double u_step_rms() const;  // RMS of u(t) - u(t-1) after the warm-up
   double saturated_fraction() const { return ticks_ ? static_cast<double>(limited_) / static_cast<double>(ticks_) : 0.0; }
   int steps_recorded() const { return n_steps_; }
   int steps_seen() const { return steps_seen_; }
@@ -71,6 +77,9 @@ class RunSummary {
   int n_steps_ = 0, steps_seen_ = 0;
   std::array<double, control::kMaxTelemetryParameters> theta_min_{}, theta_max_{};
   int n_theta_ = 0;
+  std::uint64_t u_steps_ = 0;
+  double u_prev_ = 0.0, u_step_sum_sq_ = 0.0;
+  bool have_u_ = false;
 };
 
 }  // namespace cmracd::daemon

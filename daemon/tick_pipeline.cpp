@@ -73,6 +73,7 @@ void TickPipeline::tick(std::int64_t k) {
   record_.rate_limited = conditioned.rate_limited;
   const auto& tm = controller_.telemetry();
   summary_.add(t, setpoint, y_in.value, record_.e_c, conditioned.limited(), tm.theta.data(), tm.n_theta);
+  summary_.add_actuation(t, record_.u);
   if (log_ && k % config_.log_decimation == 0) {
     if (config_.lossless_log)
       while (log_->full()) std::this_thread::yield();

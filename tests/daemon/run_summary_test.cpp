@@ -24,6 +24,22 @@ TEST(RunSummary, RmsIaeAndMaxAfterWarmup) {
   EXPECT_NEAR(s.iae(), 2.0 * 0.01 * 100, 1e-9);  // 100 counted ticks of |2| * 0.01 s
 }
 
+TEST(RunSummary, ActuatorStepsAfterWarmup) {
+  RunSummary s(SummaryConfig{1.0, 1e-9, 0.02});
+  // u = 0 ... 9 V ramp in the warm-up (ignored), then 5, 6, 5, 6, ...: every
+  // counted step is +-1 V, so the RMS step is 1 V. The first counted step,
+  // from the warm-up's last value, is included: u(1.0 s) - u(0.99 s) = 5 - 4.95.
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.01 * k;
+    s.add_actuation(t, t < 1.0 ? 0.05 * k : (k % 2 ? 6.0 : 5.0));
+  }
+  // 100 counted steps: one of 0.05, 99 of 1.
+  EXPECT_NEAR(s.u_step_rms(), std::sqrt((0.05 * 0.05 + 99.0) / 100.0), 1e-12);
+  EXPECT_NE(s.to_json({}).find("\"u_step_rms\": 0.99"), std::string::npos) << s.to_json({});
+  s.add_actuation(2.0, std::nan(""));  // a NaN is not an actuation; nothing changes
+  EXPECT_NEAR(s.u_step_rms(), std::sqrt((0.05 * 0.05 + 99.0) / 100.0), 1e-12);
+}
+
 TEST(RunSummary, FirstOrderStepSettlesAtTauLn50WithoutOvershoot) {
   // y = 1 - exp(-t/tau) after a unit step at t = 0.5 s: the 2 % band is
   // entered at t - 0.5 = tau ln(50) = 1.9560 s for tau = 0.5 s.
