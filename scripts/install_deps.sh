@@ -2,13 +2,22 @@
 # Installs the Debian 12 packages cmracd builds and runs with. Idempotent:
 # packages already present are not touched and apt-get is not called at all
 # when nothing is missing. Needs root (or sudo) only when something is missing.
+#   install_deps.sh               what the build, the tests and the daemon need
+#   install_deps.sh --with-plots  also Debian's Python plotting (scripts/plot_log.py, scripts/trials.sh)
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libsystemd-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  python3 python3-yaml      # the trial plan's check (tests/e2e) reads YAML
 )
+if [ "${1:-}" = "--with-plots" ]; then
+  packages+=(python3-matplotlib)
+elif [ -n "${1:-}" ]; then
+  echo "install_deps: unknown option '$1' (known: --with-plots)" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -55,6 +55,52 @@ def groups(header):
     return params, estimates, errors
 
 
+def combined_figure(header, c, title, path, warmup_s=0.0):
+    """One PNG of four stacked panels, the layout of the thesis's figures:
+    r, y_m and y; u; e_c (and e_i); controller parameters (normalized to their
+    final value where it is not zero, so that parameters of different units
+    share an axis)."""
+    t = c["t"]
+    params, _, _ = groups(header)
+    fig, axes = plt.subplots(4, 1, figsize=(9, 8.5), sharex=True)
+    ax = axes[0]
+    ax.plot(t, c["r"], label="r", lw=0.7)
+    ax.plot(t, c["ym"], label="y_m", lw=1.1)
+    ax.plot(t, c["y"], label="y (measured)", lw=0.6, alpha=0.7)
+    if "y_true" in c:
+        ax.plot(t, c["y_true"], label="y (true)", lw=0.7, ls="--")
+    ax.legend(loc="best", fontsize=7)
+    ax.set_title(title, fontsize=9)
+    axes[1].plot(t, c["u"], lw=0.6, label="u applied")
+    axes[1].legend(loc="best", fontsize=7)
+    axes[2].plot(t, c["e_c"], lw=0.6, label="e_c = y - y_m")
+    if "e_i" in c and any(v != 0.0 for v in c["e_i"]):
+        axes[2].plot(t, c["e_i"], lw=0.6, label="e_i")
+    axes[2].legend(loc="best", fontsize=7)
+    if warmup_s > 0:
+        # The start-up transient before the warm-up would set the scale; show what is measured.
+        axes[2].axvline(warmup_s, color="grey", lw=0.5, ls=":")
+        after = [e for tt, e in zip(t, c["e_c"]) if tt >= warmup_s and e == e]
+        if after:
+            lo, hi = min(after), max(after)
+            pad = 0.1 * (hi - lo) if hi > lo else 1.0
+            axes[2].set_ylim(lo - pad, hi + pad)
+    ax = axes[3]
+    for col in params:
+        v = c[col]
+        scale = v[-1] if v and v[-1] != 0.0 else 1.0
+        ax.plot(t, [x / scale for x in v], lw=0.8, label=f"{col} / {scale:.4g}")
+    if params:
+        ax.legend(loc="best", fontsize=7)
+    ax.set_xlabel("t [s]")
+    for a in axes:
+        a.tick_params(labelsize=7)
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=72)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("log")

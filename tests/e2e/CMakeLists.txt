@@ -80,3 +80,12 @@ foreach(hw water_brake air_heater)
            "the HAL driver could not be activated: SocketCAN: " $<TARGET_FILE:cmracd>
            --config ${profiles}/${hw}.yaml --clock virtual --duration 1)
 endforeach()
+
+# Every trial of the thesis-trials plan (config/trials/thesis_trials.yaml, run
+# by scripts/trials.sh for docs/results.md) is a valid configuration of this
+# cmracd: a renamed key or a tightened rule shows up here, not in the next
+# results run. Debian's python3 with python3-yaml (scripts/install_deps.sh).
+add_test(NAME e2e.trial_plan_is_valid
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/trials/run_trials.py --cmracd $<TARGET_FILE:cmracd>
+                 --plan config/trials/thesis_trials.yaml --check --jobs 2
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})  # the plan's profile paths are relative to the project
