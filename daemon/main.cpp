@@ -10,10 +10,8 @@
 
 #include "config/config_error.hpp"
 #include "config/profile.hpp"
-#include "daemon/bench_factory.hpp"
 #include "daemon/command_line.hpp"
-#include "daemon/csv_log_writer.hpp"
-#include "daemon/loop_runner.hpp"
+#include "daemon/profile_run.hpp"
 
 #ifndef CMRACD_VERSION
 #define CMRACD_VERSION "unknown"
@@ -27,61 +25,48 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 int run(const cmracd::daemon::CommandLine& cli) {
   using namespace cmracd;
   const config::Profile profile = config::load_profile(cli.config_file, cli.overrides);
-  daemon::Bench bench = daemon::make_bench(profile);
-  auto controller = daemon::make_controller(profile.controller);
-  const daemon::PipelineConfig pipeline_config = daemon::make_pipeline_config(profile, *bench.driver);
+  daemon::ProfileRun run(profile);  // builds and checks every part before anything starts
   if (cli.check_config) {
     std::cout << config::describe(profile);
     std::cout << "# configuration is valid\n";
     return 0;
   }
-
-  std::unique_ptr<daemon::SpscRing<daemon::TelemetryRecord>> ring;
-  std::unique_ptr<daemon::CsvLogWriter> writer;
-  if (!cli.log_file.empty()) {
-    ring = std::make_unique<daemon::SpscRing<daemon::TelemetryRecord>>(profile.log.ring_capacity);
-    const auto& n = controller->names();
-    writer = std::make_unique<daemon::CsvLogWriter>(
-        cli.log_file, daemon::CsvColumns{bench.truth != nullptr, n.parameters, n.estimates, n.closed_loop_errors}, *ring);
-  }
-  if (bench.driver->activate() != hal::HalStatus::ok && !bench.driver->active()) {
-    std::cerr << "cmracd: the HAL driver could not be activated: " << bench.driver->activation_error() << "\n";
-    return 1;
-  }
-  daemon::PipelineConfig run_config = pipeline_config;
-  run_config.lossless_log = cli.virtual_clock;
-  daemon::TickPipeline pipeline(run_config, *bench.driver, *controller, ring.get(), bench.truth);
-  if (writer) writer->start();
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-
-  const std::int64_t ticks = cli.duration_s ? static_cast<std::int64_t>(std::llround(*cli.duration_s / profile.period_s))
-                                            : std::numeric_limits<std::int64_t>::max();
-  daemon::VirtualClock virtual_clock;
-  daemon::RealClock real_clock;
-  daemon::LoopClock& clock = cli.virtual_clock ? static_cast<daemon::LoopClock&>(virtual_clock) : real_clock;
-  const daemon::LoopStats stats = daemon::run_loop(pipeline, clock, profile.period_s, ticks, &g_stop);
-  bench.driver->deactivate();
-  if (writer) writer->stop();
-
-  pipeline.summary().finish(static_cast<double>(stats.ticks) * profile.period_s);
-  daemon::RunSummary::Extra extra;
-  extra.dropped_records = ring ? ring->dropped() : 0;
-  extra.wall_time_s = stats.wall_time_s;
-  extra.simulated_s = static_cast<double>(stats.ticks) * profile.period_s;
-  std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
-            << pipeline.summary().to_text(extra);
-  if (pipeline.fault_ticks() > 0) std::cout << "measurement faults: " << pipeline.fault_ticks() << " ticks at the safe value\n";
-  if (!cli.virtual_clock)
-    std::cout << "wake-up latency: mean " << stats.mean_latency_ns / 1000.0 << " us, max " << static_cast<double>(stats.max_latency_ns) / 1000.0
-              << " us, overruns " << stats.overruns << "\n";
+  // Opened before the run: an unwritable path fails now, not after an hour on the bench.
+  std::ofstream summary_out;
   if (!cli.summary_file.empty()) {
-    std::ofstream out(cli.summary_file);
-    if (!out) {
+    summary_out.open(cli.summary_file);
+    if (!summary_out) {
       std::cerr << "cmracd: cannot write the summary to '" << cli.summary_file << "'\n";
       return 1;
     }
-    out << pipeline.summary().to_json(extra);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  daemon::ProfileRunOptions options;
+  options.virtual_clock = cli.virtual_clock;
+  options.duration_s = cli.duration_s;
+  options.log_file = cli.log_file;
+  options.stop = &g_stop;
+  daemon::ProfileRunResult r;
+  try {
+    r = run.run(options);
+  } catch (const daemon::ActivationError& e) {
+    std::cerr << "cmracd: " << e.what() << "\n";
+    return 1;
+  }
+
+  std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
+            << r.summary.to_text(r.extra);
+  if (r.fault_ticks > 0) std::cout << "measurement faults: " << r.fault_ticks << " ticks at the safe value\n";
+  if (!cli.virtual_clock)
+    std::cout << "wake-up latency: mean " << r.stats.mean_latency_ns / 1000.0 << " us, max "
+              << static_cast<double>(r.stats.max_latency_ns) / 1000.0 << " us, overruns " << r.stats.overruns << "\n";
+  if (summary_out.is_open()) {
+    summary_out << r.summary.to_json(r.extra);
+    if (!summary_out.flush()) {
+      std::cerr << "cmracd: writing the summary to '" << cli.summary_file << "' failed\n";
+      return 1;
+    }
   }
   return 0;
 }

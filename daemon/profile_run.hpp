@@ -1,0 +1,58 @@
+#pragma once
+// One whole run of a validated profile, as `cmracd` does it: the bench, the
+// controller and the pipeline are built at construction (configure time:
+// every name resolved, every rule checked, a ConfigError on a bad profile);
+// run() activates the driver, starts the CSV log (ring + writer thread) if
+// asked, runs the loop on the real or the virtual clock, deactivates the
+// driver (outputs to their safe values) and returns the summary. main() and
+// the simulated-hour benchmark (bench/simulated_hour_bench.cpp) share it, so
+// the benchmark measures the daemon's own code path.
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "config/profile.hpp"
+#include "daemon/bench_factory.hpp"
+#include "daemon/loop_runner.hpp"
+#include "daemon/run_summary.hpp"
+
+namespace cmracd::daemon {
+
+struct ProfileRunOptions {
+  bool virtual_clock = true;
+  std::optional<double> duration_s;     // none: until *stop
+  std::string log_file;                 // empty: no log
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct ProfileRunResult {
+  LoopStats stats;
+  RunSummary summary;
+  RunSummary::Extra extra;
+  std::uint64_t fault_ticks = 0;
+};
+
+// The HAL driver could not be activated; what() carries the driver's reason.
+class ActivationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ProfileRun {
+ public:
+  // Throws config::ConfigError (a channel the driver lacks, a rule a part checks).
+  explicit ProfileRun(const config::Profile& profile);
+
+  // Throws ActivationError, or std::runtime_error when the log file cannot be opened.
+  ProfileRunResult run(const ProfileRunOptions& options);
+
+ private:
+  const config::Profile& profile_;
+  Bench bench_;
+  std::unique_ptr<ControllerSlot> controller_;
+  PipelineConfig pipeline_config_;
+};
+
+}  // namespace cmracd::daemon
