@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -107,6 +108,33 @@ TEST(CsvLogWriter, WritesHeaderAndEveryRecordPushed) {
   EXPECT_EQ(last.substr(0, 28), "124.750000,0,0,499,0,nan,0,0");
   EXPECT_NE(last.find(",998,"), std::string::npos) << last;
   std::remove(path.c_str());
+}
+
+// The log's number format is a contract (PlotJuggler, pandas, MATLAB read it):
+// the to_chars formatter must write what printf's "%.6f" (t) and "%.9g" (the
+// rest) write, for ordinary, tiny, huge, negative, signed-zero and non-finite values.
+TEST(CsvLogWriter, LineFormatIsPrintfs) {
+  const double values[] = {0.0, -0.0, 1.0, -1.5, 1000.0, 123456789.0, 1234567891.0, 0.1, 1.0 / 3.0, -2.0 / 3.0,
+                           1e-5, 1.23456789e-12, 6.02e23, -4.4e-300, 1e300, 5e-324,
+                           std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()};
+  const CsvColumns cols{true, {"a"}, {"b"}, {"c"}};
+  for (const double v : values) {
+    TelemetryRecord r;
+    r.t_s = std::isfinite(v) && std::fabs(v) < 1e12 ? v : 12.5;
+    r.r = r.ym = r.y = r.u = r.y_true = r.u_command = r.e_c = r.e_i = r.adaptation_error = v;
+    r.theta[0] = r.estimates[0] = r.closed_loop_errors[0] = v;
+    r.saturated = true;
+    r.control_flags = 4294967295u;
+    r.supervisor_state = 2;
+    char got[2048];
+    const int n = format_csv_line(cols, r, got, static_cast<int>(sizeof got));
+    char want[2048];
+    int m = std::snprintf(want, sizeof want, "%.6f", r.t_s);
+    for (int i = 0; i < 12; ++i) m += std::snprintf(want + m, sizeof want - static_cast<std::size_t>(m), ",%.9g", v);
+    m += std::snprintf(want + m, sizeof want - static_cast<std::size_t>(m), ",1,0,4294967295,2\n");
+    EXPECT_EQ(std::string(got, static_cast<std::size_t>(n)), std::string(want, static_cast<std::size_t>(m))) << v;
+  }
 }
 
 TEST(CsvLogWriter, UnwritablePathIsAClearError) {
