@@ -19,6 +19,16 @@ struct LogSettings {
   std::size_t ring_capacity = 1 << 16;  // telemetry records buffered between tick and writer
 };
 
+// How the real-clock loop asks the kernel for determinism (loop.realtime).
+// Applied to the loop thread only, on the real clock only; a request the
+// kernel refuses stops the run with the reason (it never runs silently
+// without what the profile asked for).
+struct RealtimeSettings {
+  int priority = 0;          // SCHED_FIFO priority 1..99; 0 = the normal scheduler
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE): no page faults in the loop
+  int cpu = -1;              // pin the loop thread to this CPU; -1 = no pinning
+};
+
 struct SummarySettings {
   double warmup_s = 0.0;
   double settling_band = 0.02;
@@ -31,6 +41,7 @@ struct Profile {
   std::string measured_channel;  // HAL input the controller closes the loop on
   std::string actuator_channel;  // HAL output it drives
   std::string speed_channel;     // optional: HAL input for the propeller law
+  RealtimeSettings realtime;
   HalSelection hal;
   control::ReferenceProgramConfig program;
   control::PrefilterConfig prefilter;

@@ -73,6 +73,12 @@ Profile parse_document(const YAML::Node& doc, const std::string& file) {
   p.measured_channel = loop.text("measured_channel");
   p.actuator_channel = loop.text("actuator_channel");
   p.speed_channel = loop.text_or("speed_channel", "");
+  if (const auto rt = loop.section_if("realtime")) {
+    p.realtime.priority = static_cast<int>(rt->integer_or("priority", 0, 0, 99));
+    p.realtime.lock_memory = rt->boolean_or("lock_memory", false);
+    p.realtime.cpu = static_cast<int>(rt->integer_or("cpu", -1, -1, 1023));
+    rt->finish();
+  }
   loop.finish();
 
   p.hal = parse_hal(root.section("hal"), p.period_s);
@@ -114,6 +120,8 @@ std::string describe(const Profile& p) {
   os << "loop:\n  period_s: " << p.period_s << "\n  measured_channel: " << p.measured_channel
      << "\n  actuator_channel: " << p.actuator_channel << "\n";
   if (!p.speed_channel.empty()) os << "  speed_channel: " << p.speed_channel << "\n";
+  os << "  realtime: {priority: " << p.realtime.priority << ", lock_memory: " << (p.realtime.lock_memory ? "true" : "false")
+     << ", cpu: " << p.realtime.cpu << "}\n";
   YAML::Node hal_doc;
   hal_doc["hal"] = hal_to_yaml(p.hal);
   os << hal_doc << "\n";

@@ -6,7 +6,7 @@
 namespace cmracd::daemon {
 
 LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, std::int64_t ticks,
-                   const std::atomic<bool>* stop) {
+                   const std::atomic<bool>* stop, LatencyHistogram* histogram) {
   LoopStats st;
   const auto wall_start = std::chrono::steady_clock::now();
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
@@ -20,6 +20,7 @@ LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, st
     latency_sum += static_cast<double>(latency);
     if (latency > st.max_latency_ns) st.max_latency_ns = latency;
     if (latency >= period_ns) ++st.overruns;
+    if (histogram) histogram->add(latency);
     pipeline.tick(k);
     ++st.ticks;
   }

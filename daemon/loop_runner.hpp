@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "daemon/latency_histogram.hpp"
 #include "daemon/loop_clock.hpp"
 #include "daemon/tick_pipeline.hpp"
 
@@ -20,7 +21,8 @@ struct LoopStats {
 };
 
 // Runs `ticks` ticks (or until *stop becomes true).
+// `latency`, when given, receives every tick's wake-up latency (woke - deadline).
 LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, std::int64_t ticks,
-                   const std::atomic<bool>* stop);
+                   const std::atomic<bool>* stop, LatencyHistogram* latency = nullptr);
 
 }  // namespace cmracd::daemon

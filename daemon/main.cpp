@@ -12,6 +12,7 @@
 #include "config/profile.hpp"
 #include "daemon/command_line.hpp"
 #include "daemon/profile_run.hpp"
+#include "daemon/realtime_setup.hpp"
 
 #ifndef CMRACD_VERSION
 #define CMRACD_VERSION "unknown"
@@ -53,14 +54,14 @@ int run(const cmracd::daemon::CommandLine& cli) {
   } catch (const daemon::ActivationError& e) {
     std::cerr << "cmracd: " << e.what() << "\n";
     return 1;
+  } catch (const daemon::RealtimeError& e) {
+    std::cerr << "cmracd: " << e.what() << "\n";
+    return 1;
   }
 
   std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
             << r.summary.to_text(r.extra);
   if (r.fault_ticks > 0) std::cout << "measurement faults: " << r.fault_ticks << " ticks at the safe value\n";
-  if (!cli.virtual_clock)
-    std::cout << "wake-up latency: mean " << r.stats.mean_latency_ns / 1000.0 << " us, max "
-              << static_cast<double>(r.stats.max_latency_ns) / 1000.0 << " us, overruns " << r.stats.overruns << "\n";
   if (summary_out.is_open()) {
     summary_out << r.summary.to_json(r.extra);
     if (!summary_out.flush()) {

@@ -5,6 +5,7 @@
 
 #include "daemon/csv_log_writer.hpp"
 #include "daemon/loop_clock.hpp"
+#include "daemon/realtime_setup.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "daemon/tick_pipeline.hpp"
 
@@ -42,7 +43,17 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   RealClock real_clock;
   LoopClock& clock = options.virtual_clock ? static_cast<LoopClock&>(virtual_clock) : real_clock;
   ProfileRunResult result;
-  result.stats = run_loop(pipeline, clock, profile_.period_s, ticks, options.stop);
+  if (!options.virtual_clock) {
+    result.latency = std::make_unique<LatencyHistogram>();  // before the loop: the tick allocates nothing
+    try {
+      apply_realtime(profile_.realtime);  // after the writer thread started: it keeps the normal scheduler
+    } catch (const RealtimeError&) {
+      bench_.driver->deactivate();
+      if (writer) writer->stop();
+      throw;
+    }
+  }
+  result.stats = run_loop(pipeline, clock, profile_.period_s, ticks, options.stop, result.latency.get());
   bench_.driver->deactivate();
   if (writer) writer->stop();
 
@@ -53,6 +64,8 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   result.extra.wall_time_s = result.stats.wall_time_s;
   result.extra.simulated_s = simulated_s;
   result.fault_ticks = pipeline.fault_ticks();
+  result.extra.latency = result.latency.get();
+  result.extra.overruns = result.stats.overruns;
   return result;
 }
 

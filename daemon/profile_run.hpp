@@ -30,8 +30,9 @@ struct ProfileRunOptions {
 struct ProfileRunResult {
   LoopStats stats;
   RunSummary summary;
-  RunSummary::Extra extra;
+  RunSummary::Extra extra;  // on the real clock extra.latency points at `latency` below
   std::uint64_t fault_ticks = 0;
+  std::unique_ptr<LatencyHistogram> latency;  // real clock only
 };
 
 // The HAL driver could not be activated; what() carries the driver's reason.
@@ -45,7 +46,8 @@ class ProfileRun {
   // Throws config::ConfigError (a channel the driver lacks, a rule a part checks).
   explicit ProfileRun(const config::Profile& profile);
 
-  // Throws ActivationError, or std::runtime_error when the log file cannot be opened.
+  // Throws ActivationError, RealtimeError (real clock: loop.realtime refused),
+  // or std::runtime_error when the log file cannot be opened.
   ProfileRunResult run(const ProfileRunOptions& options);
 
  private:

@@ -112,6 +112,14 @@ std::string RunSummary::to_json(const Extra& x) const {
          ", \"settling_time_s\": " + (s.settling_time_s < 0 ? std::string("null") : num(s.settling_time_s)) + "}";
   }
   j += n_steps_ ? "\n  ],\n" : "],\n";
+  if (x.latency) {
+    const LatencyHistogram& h = *x.latency;
+    j += "  \"wake_up_latency_us\": {\"samples\": " + std::to_string(h.samples()) + ", \"mean\": " +
+         num(h.mean_ns() / 1000.0) + ", \"p50\": " + std::to_string(h.percentile_us(0.5)) + ", \"p99\": " +
+         std::to_string(h.percentile_us(0.99)) + ", \"p99_9\": " + std::to_string(h.percentile_us(0.999)) +
+         ", \"max\": " + num(static_cast<double>(h.max_ns()) / 1000.0) + ", \"overruns\": " +
+         std::to_string(x.overruns) + "},\n";
+  }
   j += "  \"parameter_ranges\": [";
   for (int i = 0; i < n_theta_; ++i)
     j += std::string(i ? ", " : "") + "[" + num(theta_min(i)) + ", " + num(theta_max(i)) + "]";
@@ -129,6 +137,16 @@ std::string RunSummary::to_text(const Extra& x) const {
                 static_cast<unsigned long long>(x.dropped_records), config_.warmup_s, rms_error(), iae_, max_abs_,
                 100.0 * saturated_fraction(), u_step_rms());
   std::string t = b;
+  if (x.latency) {
+    const LatencyHistogram& h = *x.latency;
+    std::snprintf(b, sizeof b,
+                  "wake-up latency: mean %.2f us, p50 < %lld us, p99 < %lld us, p99.9 < %lld us, max %.2f us; "
+                  "overruns %lld\n",
+                  h.mean_ns() / 1000.0, static_cast<long long>(h.percentile_us(0.5) + 1),
+                  static_cast<long long>(h.percentile_us(0.99) + 1), static_cast<long long>(h.percentile_us(0.999) + 1),
+                  static_cast<double>(h.max_ns()) / 1000.0, static_cast<long long>(x.overruns));
+    t += b;
+  }
   for (int i = 0; i < n_steps_; ++i) {
     const auto& s = steps_[static_cast<std::size_t>(i)];
     std::snprintf(b, sizeof b, "step %d at %.3f s: %.6g -> %.6g, overshoot %.2f %%, settling %s\n", i + 1, s.t_start_s,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "control/controller_io.hpp"
+#include "daemon/latency_histogram.hpp"
 
 namespace cmracd::daemon {
 
@@ -58,6 +59,10 @@ class RunSummary {
     std::uint64_t dropped_records = 0;
     double wall_time_s = 0.0;
     double simulated_s = 0.0;
+    // Real clock only: the loop's wake-up latencies and the ticks that began
+    // after the next deadline had passed.
+    const LatencyHistogram* latency = nullptr;
+    std::int64_t overruns = 0;
   };
   std::string to_json(const Extra& extra) const;
   std::string to_text(const Extra& extra) const;
