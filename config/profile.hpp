@@ -27,6 +27,10 @@ struct RealtimeSettings {
   int priority = 0;          // SCHED_FIFO priority 1..99; 0 = the normal scheduler
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE): no page faults in the loop
   int cpu = -1;              // pin the loop thread to this CPU; -1 = no pinning
+  // Held in /dev/cpu_dma_latency for the run (the PM QoS request cyclictest
+  // makes): keeps the CPUs out of deep idle states whose exit latency would
+  // show up as wake-up jitter. -1 = leave the kernel's default.
+  int cpu_dma_latency_us = -1;
 };
 
 struct SummarySettings {

@@ -77,6 +77,7 @@ Profile parse_document(const YAML::Node& doc, const std::string& file) {
     p.realtime.priority = static_cast<int>(rt->integer_or("priority", 0, 0, 99));
     p.realtime.lock_memory = rt->boolean_or("lock_memory", false);
     p.realtime.cpu = static_cast<int>(rt->integer_or("cpu", -1, -1, 1023));
+    p.realtime.cpu_dma_latency_us = static_cast<int>(rt->integer_or("cpu_dma_latency_us", -1, -1, 100000));
     rt->finish();
   }
   loop.finish();
@@ -121,7 +122,7 @@ std::string describe(const Profile& p) {
      << "\n  actuator_channel: " << p.actuator_channel << "\n";
   if (!p.speed_channel.empty()) os << "  speed_channel: " << p.speed_channel << "\n";
   os << "  realtime: {priority: " << p.realtime.priority << ", lock_memory: " << (p.realtime.lock_memory ? "true" : "false")
-     << ", cpu: " << p.realtime.cpu << "}\n";
+     << ", cpu: " << p.realtime.cpu << ", cpu_dma_latency_us: " << p.realtime.cpu_dma_latency_us << "}\n";
   YAML::Node hal_doc;
   hal_doc["hal"] = hal_to_yaml(p.hal);
   os << hal_doc << "\n";

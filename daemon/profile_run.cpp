@@ -43,10 +43,11 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   RealClock real_clock;
   LoopClock& clock = options.virtual_clock ? static_cast<LoopClock&>(virtual_clock) : real_clock;
   ProfileRunResult result;
+  RealtimeSession realtime;  // held until the loop has ended
   if (!options.virtual_clock) {
     result.latency = std::make_unique<LatencyHistogram>();  // before the loop: the tick allocates nothing
     try {
-      apply_realtime(profile_.realtime);  // after the writer thread started: it keeps the normal scheduler
+      realtime = apply_realtime(profile_.realtime);  // after the writer thread started: it keeps the normal scheduler
     } catch (const RealtimeError&) {
       bench_.driver->deactivate();
       if (writer) writer->stop();

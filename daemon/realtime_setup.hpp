@@ -18,6 +18,23 @@ class RealtimeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void apply_realtime(const config::RealtimeSettings& settings);
+// Holds what must last for the run: the /dev/cpu_dma_latency request is
+// kept only while its file descriptor is open.
+class RealtimeSession {
+ public:
+  RealtimeSession() = default;
+  explicit RealtimeSession(int dma_latency_fd) : dma_fd_(dma_latency_fd) {}
+  ~RealtimeSession();
+  RealtimeSession(RealtimeSession&& o) noexcept : dma_fd_(o.dma_fd_) { o.dma_fd_ = -1; }
+  RealtimeSession& operator=(RealtimeSession&& o) noexcept;
+  RealtimeSession(const RealtimeSession&) = delete;
+  RealtimeSession& operator=(const RealtimeSession&) = delete;
+  bool holds_dma_latency() const { return dma_fd_ >= 0; }
+
+ private:
+  int dma_fd_ = -1;
+};
+
+[[nodiscard]] RealtimeSession apply_realtime(const config::RealtimeSettings& settings);
 
 }  // namespace cmracd::daemon

@@ -4,6 +4,7 @@
 # when nothing is missing. Needs root (or sudo) only when something is missing.
 #   install_deps.sh               what the build, the tests and the daemon need
 #   install_deps.sh --with-plots  also Debian's Python plotting (scripts/plot_log.py, scripts/trials.sh)
+#   install_deps.sh --with-rt-tests  also cyclictest (scripts/jitter.sh)
 set -euo pipefail
 
 packages=(
@@ -12,12 +13,13 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3 python3-yaml      # the trial plan's check (tests/e2e) reads YAML
 )
-if [ "${1:-}" = "--with-plots" ]; then
-  packages+=(python3-matplotlib)
-elif [ -n "${1:-}" ]; then
-  echo "install_deps: unknown option '$1' (known: --with-plots)" >&2
-  exit 2
-fi
+for option in "$@"; do
+  case "$option" in
+    --with-plots) packages+=(python3-matplotlib) ;;
+    --with-rt-tests) packages+=(rt-tests) ;;     # cyclictest, for scripts/jitter.sh
+    *) echo "install_deps: unknown option '$option' (known: --with-plots, --with-rt-tests)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,7 +3,7 @@
 # daemon on the simulated air heater (config/profiles/air_heater_sim.yaml)
 # for one simulated hour on the virtual clock, writing its log and summary
 # under out/ and printing the summary. Extra arguments go to cmracd, e.g.
-#   bash scripts/run.sh --set controller.type=pi --duration 600
+#   bash scripts/run.sh --duration 600 --set reference.program.amplitude=3
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh --with-plots
-cmake -S . -B build/trials -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMRACD_BUILD_TESTS=OFF -DCMRACD_BUILD_BENCH=OFF >/dev/null
-cmake --build build/trials --target cmracd -j "$(nproc)"
+cmake -S . -B build/tools -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMRACD_BUILD_TESTS=OFF -DCMRACD_BUILD_BENCH=OFF >/dev/null
+cmake --build build/tools --target cmracd -j "$(nproc)"
 # Debian's python3 (python3-yaml, python3-matplotlib), not a pyenv/venv one on PATH.
-/usr/bin/python3 scripts/trials/run_trials.py --cmracd build/trials/daemon/cmracd "$@"
+/usr/bin/python3 scripts/trials/run_trials.py --cmracd build/tools/daemon/cmracd "$@"

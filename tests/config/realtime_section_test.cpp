@@ -40,7 +40,10 @@ TEST(RealtimeSection, ParsesAndIsWrittenBack) {
   EXPECT_EQ(p.realtime.priority, 80);
   EXPECT_TRUE(p.realtime.lock_memory);
   EXPECT_EQ(p.realtime.cpu, 1);
-  EXPECT_NE(describe(p).find("realtime: {priority: 80, lock_memory: true, cpu: 1}"), std::string::npos) << describe(p);
+  EXPECT_EQ(p.realtime.cpu_dma_latency_us, -1);
+  EXPECT_NE(describe(p).find("realtime: {priority: 80, lock_memory: true, cpu: 1, cpu_dma_latency_us: -1}"),
+            std::string::npos)
+      << describe(p);
 }
 
 TEST(RealtimeSection, DefaultsAreTheNormalScheduler) {
@@ -57,6 +60,7 @@ TEST(RealtimeSection, RangesAndUnknownKeysNameTheKey) {
   for (const Case& c : {Case{"{priority: 100}", "loop.realtime.priority", "99"},
                         Case{"{priority: -1}", "loop.realtime.priority", "0"},
                         Case{"{cpu: -2}", "loop.realtime.cpu", "-1"},
+                        Case{"{cpu_dma_latency_us: -5}", "loop.realtime.cpu_dma_latency_us", "-1"},
                         Case{"{lock_memory: maybe}", "loop.realtime.lock_memory", ""},
                         Case{"{prio: 80}", "loop.realtime.prio", "unknown key"}}) {
     try {

@@ -50,7 +50,7 @@ TEST(LatencyHistogram, AddAllocatesNothing) {
 
 TEST(Realtime, NoRequestChangesNothing) {
   std::thread t([] {
-    apply_realtime(config::RealtimeSettings{});
+    const RealtimeSession session = apply_realtime(config::RealtimeSettings{});
     EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
   });
   t.join();
@@ -61,7 +61,7 @@ TEST(Realtime, AnImpossibleCpuIsRefusedWithTheKeyAndTheReason) {
   s.cpu = 1023;  // CPU_SETSIZE - 1: valid for the mask, absent on any test machine
   std::thread t([&] {
     try {
-      apply_realtime(s);
+      const RealtimeSession session = apply_realtime(s);
       ADD_FAILURE() << "pinning to CPU 1023 succeeded";
     } catch (const RealtimeError& e) {
       const std::string m = e.what();
@@ -73,6 +73,23 @@ TEST(Realtime, AnImpossibleCpuIsRefusedWithTheKeyAndTheReason) {
   t.join();
 }
 
+TEST(Realtime, DmaLatencyRequestIsHeldWhileTheSessionLivesOrRefusedWithWhatToDo) {
+  config::RealtimeSettings s;
+  s.cpu_dma_latency_us = 100;  // a mild request: leaves the machine's idle states alone after the test
+  try {
+    RealtimeSession session = apply_realtime(s);
+    EXPECT_TRUE(session.holds_dma_latency());
+    RealtimeSession moved = std::move(session);  // the request moves with the descriptor
+    EXPECT_TRUE(moved.holds_dma_latency());
+    EXPECT_FALSE(session.holds_dma_latency());  // NOLINT(bugprone-use-after-move): the moved-from state is defined
+  } catch (const RealtimeError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("loop.realtime.cpu_dma_latency_us"), std::string::npos) << m;
+    EXPECT_NE(m.find("/dev/cpu_dma_latency"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(apply_realtime(config::RealtimeSettings{}).holds_dma_latency());
+}
+
 TEST(Realtime, FifoPriorityIsAppliedOrRefusedWithWhatToDo) {
   // CI runs as root, where SCHED_FIFO is granted; without CAP_SYS_NICE the
   // refusal must say what to grant. Either way on a thread of its own, so the
@@ -81,7 +98,7 @@ TEST(Realtime, FifoPriorityIsAppliedOrRefusedWithWhatToDo) {
   s.priority = 10;
   std::thread t([&] {
     try {
-      apply_realtime(s);
+      const RealtimeSession session = apply_realtime(s);
       int policy = 0;
       sched_param p{};
       ASSERT_EQ(pthread_getschedparam(pthread_self(), &policy, &p), 0);
