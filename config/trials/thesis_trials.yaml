@@ -147,6 +147,21 @@ benches:
         profile: config/profiles/water_brake_sim_gain_change.yaml
         late_from_s: 40           # also reported: e_c from 10 s after the change
         set: {}
+      gain_drift:
+        label: "the staircase with the plant gain drifting from 1 to 2 between 20 and 50 s (30 steps of 3.3 %)"
+        late_from_s: 50
+        set:
+          hal.sim.schedule: [
+                          {time_s: 20, parameter: gain_scale, value: 1.0333}, {time_s: 21, parameter: gain_scale, value: 1.0667}, {time_s: 22, parameter: gain_scale, value: 1.1000},
+                          {time_s: 23, parameter: gain_scale, value: 1.1333}, {time_s: 24, parameter: gain_scale, value: 1.1667}, {time_s: 25, parameter: gain_scale, value: 1.2000},
+                          {time_s: 26, parameter: gain_scale, value: 1.2333}, {time_s: 27, parameter: gain_scale, value: 1.2667}, {time_s: 28, parameter: gain_scale, value: 1.3000},
+                          {time_s: 29, parameter: gain_scale, value: 1.3333}, {time_s: 30, parameter: gain_scale, value: 1.3667}, {time_s: 31, parameter: gain_scale, value: 1.4000},
+                          {time_s: 32, parameter: gain_scale, value: 1.4333}, {time_s: 33, parameter: gain_scale, value: 1.4667}, {time_s: 34, parameter: gain_scale, value: 1.5000},
+                          {time_s: 35, parameter: gain_scale, value: 1.5333}, {time_s: 36, parameter: gain_scale, value: 1.5667}, {time_s: 37, parameter: gain_scale, value: 1.6000},
+                          {time_s: 38, parameter: gain_scale, value: 1.6333}, {time_s: 39, parameter: gain_scale, value: 1.6667}, {time_s: 40, parameter: gain_scale, value: 1.7000},
+                          {time_s: 41, parameter: gain_scale, value: 1.7333}, {time_s: 42, parameter: gain_scale, value: 1.7667}, {time_s: 43, parameter: gain_scale, value: 1.8000},
+                          {time_s: 44, parameter: gain_scale, value: 1.8333}, {time_s: 45, parameter: gain_scale, value: 1.8667}, {time_s: 46, parameter: gain_scale, value: 1.9000},
+                          {time_s: 47, parameter: gain_scale, value: 1.9333}, {time_s: 48, parameter: gain_scale, value: 1.9667}, {time_s: 49, parameter: gain_scale, value: 2.0000}]
     controllers:
       - id: mrac
         label: MRAC-2
@@ -241,4 +256,5 @@ benches:
           reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}
       grid: {kp: [0.0025, 0.005, 0.01, 0.02, 0.04, 0.08], ti: [0.05, 0.1, 0.25, 0.5]}
     figures: [cmrac_rls.gain_change, mrac.gain_change, cmrac_riv.gain_change, pi_best.gain_change,
+              cmrac_rls.gain_drift, pi_best.gain_drift,
               pi_activity.gain_change, seed_mrac_sim.changing, seed_cmrac_sl.changing, seed_cmrac_rls.changing]

@@ -19,7 +19,8 @@ ACCEPTANCE = [
     ("water_brake", "changing", "cmrac_rls", lambda b: 0.015 * b["full_scale"], "RMS e_c <= 1.5 % FS = 75 Nm"),
 ]
 # The mission's goal: CMRAC RMS tracking error <= 0.5 x a tuned PI's on the noisy, changing brake.
-GOAL_BENCH, GOAL_REFERENCE, GOAL_CONTROLLER, GOAL_RATIO = "water_brake", "gain_change", "cmrac_rls", 0.5
+# Two readings of "changing": an instant gain doubling, and a drift of the same size.
+GOAL_BENCH, GOAL_REFERENCES, GOAL_CONTROLLER, GOAL_RATIO = "water_brake", ("gain_change", "gain_drift"), "cmrac_rls", 0.5
 
 
 def fmt(v, digits=3):
@@ -137,28 +138,31 @@ def write(plan, result_list, docs_dir, elapsed_s, plan_path):
     lines.append("")
 
     gb = plan[GOAL_BENCH]["config"]
-    g = results[(GOAL_BENCH, f"{GOAL_CONTROLLER}.{GOAL_REFERENCE}")]
-    best, act = pis[GOAL_BENCH][GOAL_REFERENCE]
     lines += ["## The product goal: CMRAC ≤ 0.5 × a tuned PI on the noisy, changing water brake", "",
-              f"Reference '{GOAL_REFERENCE}': {gb['references'][GOAL_REFERENCE]['label']}. Ratio = CMRAC / PI; "
-              f"the goal is ≤ {GOAL_RATIO}.", "",
-              "| PI baseline | PI gains | metric | CMRAC | PI | ratio | met |", "|---|---|---|---|---|---|---|"]
-    for name, p in (("best RMS e_c on the grid", best), ("best with activity ≤ CMRAC's", act)):
-        if p is None:
-            lines.append(f"| {name} | none on the grid | | | | | |")
-            continue
-        for metric, key, src in (("RMS e_c (measured, includes the 10 Nm sensor noise)", "rms_error", "summary"),
-                                 ("RMS y_true − y_m (true tracking error)", "rms_true", "log_metrics"),
-                                 (f"RMS e_c from {g['run'].late_from_s:g} s", "rms_late", "log_metrics"),
-                                 (f"RMS y_true − y_m from {g['run'].late_from_s:g} s", "rms_true_late",
-                                  "log_metrics")):
-            c_v, p_v = g[src].get(key), p[src].get(key)
-            ratio = c_v / p_v if c_v is not None and p_v else float("nan")
-            lines.append(f"| {name} | {p['run'].label} | {metric} | {fmt(c_v)} | {fmt(p_v)} | {fmt(ratio)} | "
-                         f"{'met' if ratio <= GOAL_RATIO else 'not met'} |")
-        lines.append(f"| {name} | {p['run'].label} | RMS Δu per tick [V] | {fmt(g['summary']['u_step_rms'])} | "
-                     f"{fmt(p['summary']['u_step_rms'])} | {fmt(g['summary']['u_step_rms'] / p['summary']['u_step_rms'])} | |")
-    lines.append("")
+              f"Ratio = CMRAC / PI; the goal is ≤ {GOAL_RATIO}. The default CMRAC-2 RLS of the profile against "
+              "two PIs from the grid: the best RMS e_c, and the best whose actuator activity is no larger.", ""]
+    for goal_ref in GOAL_REFERENCES:
+        g = results[(GOAL_BENCH, f"{GOAL_CONTROLLER}.{goal_ref}")]
+        best, act = pis[GOAL_BENCH][goal_ref]
+        lines += [f"Reference '{goal_ref}': {gb['references'][goal_ref]['label']}.", "",
+                  "| PI baseline | PI gains | metric | CMRAC | PI | ratio | met |", "|---|---|---|---|---|---|---|"]
+        for name, p in (("best RMS e_c on the grid", best), ("best with activity ≤ CMRAC's", act)):
+            if p is None:
+                lines.append(f"| {name} | none on the grid | | | | | |")
+                continue
+            for metric, key, src in (("RMS e_c (measured, includes the 10 Nm sensor noise)", "rms_error", "summary"),
+                                     ("RMS y_true − y_m (true tracking error)", "rms_true", "log_metrics"),
+                                     (f"RMS e_c from {g['run'].late_from_s:g} s", "rms_late", "log_metrics"),
+                                     (f"RMS y_true − y_m from {g['run'].late_from_s:g} s", "rms_true_late",
+                                      "log_metrics")):
+                c_v, p_v = g[src].get(key), p[src].get(key)
+                ratio = c_v / p_v if c_v is not None and p_v else float("nan")
+                lines.append(f"| {name} | {p['run'].label} | {metric} | {fmt(c_v)} | {fmt(p_v)} | {fmt(ratio)} | "
+                             f"{'met' if ratio <= GOAL_RATIO else 'not met'} |")
+            lines.append(f"| {name} | {p['run'].label} | RMS Δu per tick [V] | {fmt(g['summary']['u_step_rms'])} | "
+                         f"{fmt(p['summary']['u_step_rms'])} | "
+                         f"{fmt(g['summary']['u_step_rms'] / p['summary']['u_step_rms'])} | |")
+        lines.append("")
 
     for bench, b in plan.items():
         c = b["config"]
