@@ -11,6 +11,7 @@
 #include "config/identifier_section.hpp"
 #include "config/reference_model_section.hpp"
 #include "config/robust_modifications_section.hpp"
+#include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
 
 namespace cmracd::config {
@@ -128,12 +129,6 @@ void check_law(const YamlSection& c, const Config& cfg) {
   }
 }
 
-template <class V>
-void list(std::ostream& os, const V& v) {
-  const Eigen::IOFormat f(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
-  os << v.transpose().format(f);
-}
-
 template <bool HasOffset>
 void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
   const bool robust = c.form == control::AdaptationForm::robust;
@@ -147,7 +142,7 @@ void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOff
     os << "  scaling: {output_min: " << c.scaling.output.min << ", output_max: " << c.scaling.output.max
        << ", input_min: " << c.scaling.input.min << ", input_max: " << c.scaling.input.max << "}\n";
   os << "  theta0: ";
-  list(os, c.theta0);
+  os << yaml_list(c.theta0);
   os << "\n";
 }
 
@@ -165,9 +160,9 @@ void describe_modifications(std::ostream& os, const control::FirstOrderLawConfig
   if (c.form == control::AdaptationForm::robust) {
     os << "  robust:\n    gamma: " << c.gamma << "\n    law_period_ticks: " << c.law_period_ticks
        << "\n    bounds: {lower: ";
-    list(os, c.bounds.lower);
+    os << yaml_list(c.bounds.lower);
     os << ", upper: ";
-    list(os, c.bounds.upper);
+    os << yaml_list(c.bounds.upper);
     os << "}\n";
     describe_leakage_and_dead_zone(os, c.leakage, c.dead_zone);
     os << "    saturation: " << to_string(c.saturation) << "\n";

@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
 #include "control/second_order_prior.hpp"
 
@@ -80,25 +81,30 @@ ident::Matrix<Identifier::kParameters> parse_p0(const YamlSection& id,
   return p0;
 }
 
-template <class V>
-void list(std::ostream& os, const V& v) {
-  const Eigen::IOFormat f(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
-  os << v.transpose().format(f);
-}
-
 template <int N>
 void describe_p0(std::ostream& os, const ident::Matrix<N>& p0) {
   const ident::Matrix<N> diagonal = p0.diagonal().asDiagonal();
   if (p0 == diagonal) {
     os << "    p0: {diagonal: ";
-    list(os, p0.diagonal());
+    os << yaml_list(p0.diagonal());
   } else {
     os << "    p0: {matrix: ";
     const Eigen::Matrix<double, 1, N * N> flat = Eigen::Map<const Eigen::Matrix<double, 1, N * N>>(
         ident::Matrix<N>(p0.transpose()).data());  // column-major storage of the transpose = row-major
-    list(os, flat.transpose());
+    os << yaml_list(flat.transpose());
   }
   os << "}\n";
+}
+
+// forgetting, lambda, theta0 and p0: the keys RLS and RIV share.
+template <class EstimatorConfig>
+void describe_estimator(std::ostream& os, const EstimatorConfig& c) {
+  os << "    forgetting: " << ident::to_string(c.forgetting) << "\n";
+  if (c.forgetting != ident::Forgetting::none) os << "    lambda: " << c.lambda << "\n";
+  os << "    theta0: ";
+  os << yaml_list(c.theta0);
+  os << "\n";
+  describe_p0(os, c.p0);
 }
 
 }  // namespace
@@ -151,27 +157,15 @@ void describe_identifier(std::ostream& os, const typename Identifier::Config& id
   os << "  identifier:\n    kind: " << control::to_string(id.kind)
      << "\n    min_excitation_ratio: " << id.min_excitation_ratio << "\n";
   switch (id.kind) {
-    case control::IdentifierKind::rls:
-      os << "    forgetting: " << ident::to_string(id.rls.forgetting) << "\n";
-      if (id.rls.forgetting != ident::Forgetting::none) os << "    lambda: " << id.rls.lambda << "\n";
-      os << "    theta0: ";
-      list(os, id.rls.theta0);
-      os << "\n";
-      describe_p0(os, id.rls.p0);
-      break;
+    case control::IdentifierKind::rls: describe_estimator(os, id.rls); break;
     case control::IdentifierKind::riv:
-      os << "    forgetting: " << ident::to_string(id.riv.forgetting) << "\n";
-      if (id.riv.forgetting != ident::Forgetting::none) os << "    lambda: " << id.riv.lambda << "\n";
-      os << "    theta0: ";
-      list(os, id.riv.theta0);
-      os << "\n";
-      describe_p0(os, id.riv.p0);
+      describe_estimator(os, id.riv);
       os << "    bootstrap_ls_updates: " << id.riv.bootstrap_ls_updates << "\n    instruments: "
          << (id.instruments.source == ident::InstrumentSource::external ? "external" : "auxiliary_estimates") << "\n";
       break;
     case control::IdentifierKind::sl:
       os << "    theta0: ";
-      list(os, id.sl.theta0);
+      os << yaml_list(id.sl.theta0);
       os << "\n    sl: {alpha: " << id.sl.alpha << ", beta: " << id.sl.beta << "}\n";
       break;
   }

@@ -9,8 +9,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
 #include "control/robust_modifications.hpp"
 
@@ -58,10 +57,9 @@ inline control::DeadZone parse_dead_zone(const YamlSection& robust) {
 // "    leakage: {...}\n    dead_zone: {...}\n", indented under `robust:`.
 template <int N>
 void describe_leakage_and_dead_zone(std::ostream& os, const control::Leakage<N>& l, const control::DeadZone& dz) {
-  const Eigen::IOFormat list(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
   os << "    leakage: {kind: " << to_string(l.kind);
   if (l.kind != control::LeakageKind::none)
-    os << ", rate: " << l.rate << ", prior: " << l.prior.transpose().format(list);
+    os << ", rate: " << l.rate << ", prior: " << yaml_list(l.prior);
   os << "}\n    dead_zone: {absolute: " << dz.absolute << ", normalized: " << dz.normalized << "}\n";
 }
 

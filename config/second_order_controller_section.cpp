@@ -10,6 +10,7 @@
 #include "config/identifier_section.hpp"
 #include "config/reference_model_section.hpp"
 #include "config/robust_modifications_section.hpp"
+#include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
 
 namespace cmracd::config {
@@ -121,21 +122,19 @@ void check_law(const YamlSection& c, const Config& cfg) {
 
 void describe_common(std::ostream& os, control::AdaptationForm form, const control::SecondOrderReferenceModel& m,
                      double k_p_sign, const control::SignalScaling& sc, const Vec& theta0) {
-  const Eigen::IOFormat list(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
   os << "  order: 2\n  form: " << control::to_string(form) << "\n";
   describe_reference_model(os, m);
   os << "  k_p_sign: " << k_p_sign << "\n";
   if (form == control::AdaptationForm::robust)
     os << "  scaling: {output_min: " << sc.output.min << ", output_max: " << sc.output.max
        << ", input_min: " << sc.input.min << ", input_max: " << sc.input.max << "}\n";
-  os << "  theta0: " << theta0.transpose().format(list) << "\n";
+  os << "  theta0: " << yaml_list(theta0) << "\n";
 }
 
 void describe_robust(std::ostream& os, const control::RobustLawConfig<kN>& r) {
-  const Eigen::IOFormat list(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
   os << "  robust:\n    gamma: " << r.gamma << "\n    rho_min: " << r.rho_min << "\n    rho_max: " << r.rho_max
-     << "\n    bounds: {lower: " << r.box.lower.transpose().format(list)
-     << ", upper: " << r.box.upper.transpose().format(list) << "}\n    adaptation_decimation: "
+     << "\n    bounds: {lower: " << yaml_list(r.box.lower)
+     << ", upper: " << yaml_list(r.box.upper) << "}\n    adaptation_decimation: "
      << r.adaptation_decimation << "\n";
   describe_leakage_and_dead_zone(os, r.leakage, r.dead_zone);
   os << "    freeze_on_saturation: " << (r.freeze_on_saturation ? "true" : "false") << "\n";
@@ -201,7 +200,6 @@ void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>&
 }
 
 void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<false>& c) {
-  const Eigen::IOFormat list(Eigen::FullPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
   describe_common(os, c.form, c.reference_model, c.k_p_sign, c.scaling, c.theta0);
   os << "  start_at_certainty_equivalence: " << (c.start_at_certainty_equivalence ? "true" : "false") << "\n";
   describe_identifier<Identifier>(os, c.identifier);

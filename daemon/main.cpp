@@ -12,7 +12,6 @@
 #include "config/profile.hpp"
 #include "daemon/command_line.hpp"
 #include "daemon/profile_run.hpp"
-#include "daemon/realtime_setup.hpp"
 
 #ifndef CMRACD_VERSION
 #define CMRACD_VERSION "unknown"
@@ -48,16 +47,8 @@ int run(const cmracd::daemon::CommandLine& cli) {
   options.duration_s = cli.duration_s;
   options.log_file = cli.log_file;
   options.stop = &g_stop;
-  daemon::ProfileRunResult r;
-  try {
-    r = run.run(options);
-  } catch (const daemon::ActivationError& e) {
-    std::cerr << "cmracd: " << e.what() << "\n";
-    return 1;
-  } catch (const daemon::RealtimeError& e) {
-    std::cerr << "cmracd: " << e.what() << "\n";
-    return 1;
-  }
+  // An ActivationError or RealtimeError reaches main's handler: its message, exit code 1.
+  const daemon::ProfileRunResult r = run.run(options);
 
   std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
             << r.summary.to_text(r.extra);

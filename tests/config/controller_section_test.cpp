@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/profile_text.hpp"
+
 #include "config/profile.hpp"
 #include "tests/control/first_order/first_order_configs.hpp"
 #include "tests/control/second_order/water_brake_configs.hpp"
@@ -64,12 +66,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
-// 1-based line of the first occurrence of `needle` in the whole profile text.
-int line_of(const std::string& text, const std::string& needle) {
-  const auto at = text.find(needle);
-  EXPECT_NE(at, std::string::npos) << needle;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
-}
+using test::line_of;  // tests/support/profile_text.hpp
 
 struct Expected {
   std::string key_path;

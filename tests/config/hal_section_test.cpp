@@ -10,6 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/profile_text.hpp"
+
+#include "tests/support/scaling_expect.hpp"
+
 #include "config/set_override.hpp"
 #include "hal/sim/bench_presets.hpp"
 
@@ -42,25 +46,11 @@ ConfigError parse_error(const std::string& text, double period_s = 0.25) {
   return expect_error([&] { (void)parse(text, period_s); });
 }
 
-// The 1-based line of the first line of `text` containing `needle`: the
-// tests assert lines without counting them by hand.
-int line_of(const std::string& text, const std::string& needle) {
-  const std::size_t at = text.find(needle);
-  EXPECT_NE(at, std::string::npos) << needle;
-  int line = 1;
-  for (std::size_t i = 0; i < at && i < text.size(); ++i) line += text[i] == '\n' ? 1 : 0;
-  return line;
-}
+using test::line_of;  // tests/support/profile_text.hpp
 
 bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
 
-void expect_same(const hal::LinearScaling& a, const hal::LinearScaling& b) {
-  EXPECT_EQ(a.raw_min, b.raw_min);
-  EXPECT_EQ(a.raw_max, b.raw_max);
-  EXPECT_EQ(a.eng_min, b.eng_min);
-  EXPECT_EQ(a.eng_max, b.eng_max);
-  EXPECT_EQ(a.tolerance_raw, b.tolerance_raw);
-}
+using test::expect_same;  // LinearScaling (tests/support/scaling_expect.hpp)
 
 // Field by field, so that a failure says which field.
 void expect_same(const sim::SimDriverConfig& a, const sim::SimDriverConfig& b) {

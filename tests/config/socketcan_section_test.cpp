@@ -9,6 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/profile_text.hpp"
+
+#include "tests/support/scaling_expect.hpp"
+
 #include "config/hal_section.hpp"
 #include "config/profile.hpp"
 
@@ -31,13 +35,7 @@ ConfigError parse_error(const std::string& text) {
   return ConfigError("", 0, "", "");
 }
 
-int line_of(const std::string& text, const std::string& needle) {
-  const std::size_t at = text.find(needle);
-  EXPECT_NE(at, std::string::npos) << needle;
-  int line = 1;
-  for (std::size_t i = 0; i < at && i < text.size(); ++i) line += text[i] == '\n' ? 1 : 0;
-  return line;
-}
+using test::line_of;  // tests/support/profile_text.hpp
 
 // A valid section; the error tests replace one piece of it.
 const std::string kModule = R"(hal:
@@ -237,13 +235,7 @@ void expect_same(const sc::CanSignal& a, const sc::CanSignal& b) {
   EXPECT_EQ(a.offset, b.offset);
 }
 
-void expect_same(const hal::LinearScaling& a, const hal::LinearScaling& b) {
-  EXPECT_EQ(a.raw_min, b.raw_min);
-  EXPECT_EQ(a.raw_max, b.raw_max);
-  EXPECT_EQ(a.eng_min, b.eng_min);
-  EXPECT_EQ(a.eng_max, b.eng_max);
-  EXPECT_EQ(a.tolerance_raw, b.tolerance_raw);
-}
+using test::expect_same;  // LinearScaling (tests/support/scaling_expect.hpp)
 
 void expect_same(const sc::SocketCanDriverConfig& a, const sc::SocketCanDriverConfig& b) {
   EXPECT_EQ(a.interface, b.interface);
