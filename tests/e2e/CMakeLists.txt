@@ -89,3 +89,8 @@ add_test(NAME e2e.trial_plan_is_valid
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/trials/run_trials.py --cmracd $<TARGET_FILE:cmracd>
                  --plan config/trials/thesis_trials.yaml --check --jobs 2
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})  # the plan's profile paths are relative to the project
+
+# The real clock: 0.3 s of the 1 kHz water brake in real time (no loop.realtime,
+# so no privileges needed); every tick's wake-up latency is in the summary.
+add_test(NAME e2e.water_brake_sim_real_clock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/real_clock_run.sh
+         $<TARGET_FILE:cmracd> ${brake} 0.3 300)
