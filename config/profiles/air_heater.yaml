@@ -51,8 +51,8 @@ reference:
 # noise (docs/control_first_order.md §6.3), RLS with directional forgetting 0.999,
 # and a 30 s reference model. 3600 s run (seed 1): RMS e_c 0.133 degC after the
 # warm-up (a 20 s model: 0.177; the PI below with its 15 s model: 1.34). CMRAC-RIV
-# with external instruments stalls here (every identifier update after the first
-# is guarded: RMS 0.67). The PI baseline's keys differ, so
+# (external instruments) needs `bootstrap_ls_updates: 20` here, or it freezes after
+# its first update (docs/identification.md, RIV); with it: 0.127. The PI baseline's keys differ, so
 # `--set controller.type=pi` is not enough; to run the PI, replace this block with:
 #   controller:
 #     type: pi
