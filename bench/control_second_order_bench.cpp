@@ -6,6 +6,8 @@
 // so the numbers include realistic guard checks. Each iteration is one tick.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <vector>
 
 #include "control/cmrac_second_order.hpp"
@@ -84,10 +86,50 @@ void BM_CmracSeed(benchmark::State& state) {
   run(state, control::CmracSecondOrder<false>(cfg));
 }
 
+// The distribution of single-tick times, for the worst tick a 1 ms loop must
+// budget: at M = 20 one tick in 20 runs the identifier and the law, the
+// others only the filters. Each tick is timed with two steady_clock reads;
+// their own cost (the median of timing an empty span) is subtracted.
+// Counters: p50, p95 (the block ticks are the top 5 %), p99, p99.9 and max, in ns.
+void BM_CmracRobustTickDistribution(benchmark::State& state) {
+  using clock = std::chrono::steady_clock;
+  const auto kind = static_cast<control::IdentifierKind>(state.range(0));
+  const control::CmracSecondOrder<false> c(test::water_brake_cmrac_robust(kind, static_cast<int>(state.range(1))));
+  const Recording& rec = recording();
+  auto s = c.initial_state(1000.0, 1000.0 / 508.3, 1000.0);
+  std::vector<double> ns(rec.in.size()), empty(rec.in.size());
+  for (std::size_t t = 0; t < empty.size(); ++t) {
+    const auto a = clock::now();
+    const auto b = clock::now();
+    empty[t] = std::chrono::duration<double, std::nano>(b - a).count();
+  }
+  std::nth_element(empty.begin(), empty.begin() + static_cast<long>(empty.size() / 2), empty.end());
+  const double overhead = empty[empty.size() / 2];
+  for (auto _ : state) {
+    for (std::size_t t = 0; t < rec.in.size(); ++t) {
+      const auto a = clock::now();
+      benchmark::DoNotOptimize(c.step(s, rec.in[t]));
+      const auto b = clock::now();
+      ns[t] = std::chrono::duration<double, std::nano>(b - a).count() - overhead;
+    }
+  }
+  std::sort(ns.begin(), ns.end());
+  const auto at = [&](double q) { return ns[std::min(ns.size() - 1, static_cast<std::size_t>(q * static_cast<double>(ns.size())))]; };
+  state.counters["p50_ns"] = at(0.5);
+  state.counters["p95_ns"] = at(0.95);
+  state.counters["p99_ns"] = at(0.99);
+  state.counters["p99_9_ns"] = at(0.999);
+  state.counters["max_ns"] = ns.back();
+  state.counters["timer_overhead_ns"] = overhead;
+}
+
 BENCHMARK(BM_MracSeed)->Name("mrac2_seed");
 BENCHMARK(BM_MracRobust)->Name("mrac2_robust/M")->Arg(1)->Arg(20);
 // kind: 0 rls, 1 riv, 2 sl
 BENCHMARK(BM_CmracRobust)->Name("cmrac2_robust/kind/M")->ArgsProduct({{0, 1, 2}, {1, 20}});
 BENCHMARK(BM_CmracSeed)->Name("cmrac2_seed/kind")->Arg(0)->Arg(1)->Arg(2);
+// One iteration = the whole 32 768-tick recording, each tick timed; the counters are of the last pass.
+BENCHMARK(BM_CmracRobustTickDistribution)->Name("cmrac2_robust_tick_distribution/kind/M")
+    ->ArgsProduct({{0, 1, 2}, {1, 20}})->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -68,7 +68,7 @@ class PlantIdentifier {
   };
 
   explicit PlantIdentifier(const Config& c)
-      : config_(with_offset_excitation(c)),
+      : config_(with_excitation_settings(c)),
         regressor_(c.nk),
         rls_(config_.rls),
         riv_(config_.riv),
@@ -139,6 +139,7 @@ class PlantIdentifier {
 
   double predict(const State& s) const { return regressor_.phi(s.history).dot(theta(s)); }
 
+  // 0 when the monitor is off (min_excitation_ratio 0, see with_excitation_settings).
   double excitation_ratio(const State& s) const {
     switch (config_.kind) {
       case IdentifierKind::rls: return s.rls.excitation.ratio;
@@ -162,8 +163,14 @@ class PlantIdentifier {
   }
 
  private:
-  // The offset regressor's constant 1 is not excitation.
-  static Config with_offset_excitation(Config c) {
+  // The excitation monitor as this identifier needs it: the offset
+  // regressor's constant 1 is not excitation; and the ratio is read only by
+  // excitation_lost(), so with min_excitation_ratio 0 the monitor is off and
+  // no update pays for its eigen-solve (~0.7 us at n = 4, every 50th update:
+  // the loop's worst tick otherwise).
+  static Config with_excitation_settings(Config c) {
+    const bool needed = c.min_excitation_ratio > 0.0;
+    c.rls.excitation.enabled = c.riv.excitation.enabled = c.sl.excitation.enabled = needed;
     if constexpr (HasOffset) {
       c.rls.excitation.constant_trailing_entries = 1;
       c.riv.excitation.constant_trailing_entries = 1;

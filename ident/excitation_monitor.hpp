@@ -25,6 +25,11 @@
 namespace cmracd::ident {
 
 struct ExcitationConfig {
+  // false: the monitor does nothing at all (no window, no eigenvalue; ratio
+  // stays 0). An identifier whose ratio nobody reads turns it off: the
+  // evaluation is the most expensive thing an update can do (below), and a
+  // tick that pays for it is the loop's worst tick.
+  bool enabled = true;
   double window_steps = 200.0;  // effective window length of C, in updates (>= 1)
   // The eigenvalue is recomputed every eval_every updates; C itself is
   // updated every time. An evaluation at n = 4 (centring, correlation, one
@@ -77,6 +82,7 @@ double smallest_eigenvalue(const Matrix<N>& m) {
 
 template <int N>
 void update_excitation(ExcitationState<N>& s, const ExcitationConfig& c, const Vector<N>& phi) {
+  if (!c.enabled) return;
   const double mu = 1.0 - 1.0 / c.window_steps;
   if (!s.started) {
     // Starting from zero would make a constant entry look as if it varied.

@@ -137,6 +137,21 @@ TEST(ExcitationMonitor, OperatingPointIsNotExcitationAndOffsetEntryIsIgnored) {
   EXPECT_EQ(b.ratio, 0.0);
 }
 
+TEST(ExcitationMonitor, DisabledMonitorTouchesNothing) {
+  // The same white regressor that gives a ratio > 0.7 above: with enabled =
+  // false no window is kept and no eigenvalue computed.
+  ExcitationConfig off;
+  off.enabled = false;
+  off.eval_every = 1;
+  ExcitationState<2> s;
+  const auto w = test::lfsr_prbs(500, 1, 12345);
+  for (std::size_t t = 1; t < w.size(); ++t) update_excitation(s, off, Vector<2>{w[t], w[t - 1]});
+  EXPECT_FALSE(s.started);
+  EXPECT_EQ(s.ratio, 0.0);
+  EXPECT_EQ(s.since_eval, 0u);
+  EXPECT_EQ(s.second_moment, (Matrix<2>::Zero()));
+}
+
 }  // namespace
 }  // namespace cmracd::ident
 

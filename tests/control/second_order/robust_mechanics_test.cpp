@@ -171,6 +171,25 @@ TEST(SecondOrderCmracRobust, FreezesOnLostExcitationAndHoldsEstimatesOnOperatorF
   EXPECT_TRUE(s.telemetry.flags & kFrozenExternal);
 }
 
+TEST(SecondOrderCmracRobust, ExcitationMonitorRunsOnlyWhenItsRatioIsRead) {
+  // min_excitation_ratio 0 (the profiles' default): nobody reads the ratio, so
+  // the monitor is off and no tick pays for its eigen-solve; > 0: it runs.
+  for (const double min_ratio : {0.0, 1e-6}) {
+    auto cfg = exact_cmrac();
+    cfg.identifier.min_excitation_ratio = min_ratio;
+    cfg.identifier.rls.excitation.eval_every = 1;
+    const CmracSecondOrder<false> c(cfg);
+    EXPECT_EQ(c.identifier().config().rls.excitation.enabled, min_ratio > 0.0);
+    const double y0 = 2000.0, u0 = y0 / test::seed_water_brake_nm_per_v().dc_gain();
+    auto s = c.initial_state(y0, u0, y0);
+    for (int k = 0; k < 200; ++k) c.step(s, {y0 + 100.0 * (k % 7), y0 + 50.0 * (k % 5), u0 + 0.1 * (k % 3), false, true});
+    EXPECT_EQ(s.identifier.rls.excitation.started, min_ratio > 0.0);
+    if (min_ratio > 0.0) {
+      EXPECT_GT(s.identifier.rls.excitation.ratio, 0.0);
+    }
+  }
+}
+
 TEST(SecondOrderCmracRobust, EstimatesAreProjectedForAStableZeroCancellation) {
   // Warm start with b^_p0 = -1.5 (zero outside the unit circle: the cancellation would be
   // unstable), then with k^_p below rho_min |k_m|: after one update |b^_p0| <= b_p0_max
