@@ -5,6 +5,7 @@
 #include "config/controller_spec.hpp"
 #include "config/exact_numbers.hpp"
 #include "config/first_order_controller_section.hpp"
+#include "config/law_check.hpp"
 #include "config/reference_model_section.hpp"
 #include "config/second_order_controller_section.hpp"
 #include "config/yaml_section.hpp"
@@ -45,11 +46,7 @@ control::PiConfig parse_pi(const YamlSection& c, double period_s) {
   pi.reference_order = rm.order;
   pi.first = rm.first;
   pi.second = rm.second;
-  try {
-    control::PiController check(pi);
-  } catch (const std::invalid_argument& e) {
-    c.fail("", e.what());
-  }
+  check_law<control::PiController>(c, pi);
   return pi;
 }
 

@@ -4,11 +4,11 @@
 
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "config/identifier_section.hpp"
+#include "config/law_check.hpp"
 #include "config/reference_model_section.hpp"
 #include "config/robust_modifications_section.hpp"
 #include "config/yaml_list.hpp"
@@ -117,16 +117,6 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
     }
   }
   return law;
-}
-
-template <class Law, class Config>
-void check_law(const YamlSection& c, const Config& cfg) {
-  try {
-    const Law law(cfg);
-    (void)law;
-  } catch (const std::invalid_argument& e) {
-    c.fail("", e.what());
-  }
 }
 
 template <bool HasOffset>

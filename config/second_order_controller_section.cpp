@@ -3,11 +3,11 @@
 #include "config/second_order_controller_section.hpp"
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "config/identifier_section.hpp"
+#include "config/law_check.hpp"
 #include "config/reference_model_section.hpp"
 #include "config/robust_modifications_section.hpp"
 #include "config/yaml_list.hpp"
@@ -66,6 +66,16 @@ Common parse_common(const YamlSection& c, double period_s) {
   return out;
 }
 
+// The keys MRAC-2 and CMRAC-2 share, into either law's configuration.
+template <class LawConfig>
+void apply(const Common& common, LawConfig& m) {
+  m.form = common.form;
+  m.reference_model = common.model;
+  m.k_p_sign = common.k_p_sign;
+  m.scaling = common.scaling;
+  if (common.theta0) m.theta0 = *common.theta0;
+}
+
 // k_sign = sgn(k*) = sgn(k_m) sgn(k_p): the side of zero the bounds must keep k on.
 control::RobustLawConfig<kN> parse_robust(const YamlSection& c, double k_sign) {
   control::RobustLawConfig<kN> r;
@@ -110,16 +120,6 @@ control::SeedLawConfig parse_seed(const YamlSection& c, bool cmrac) {
   return seed;
 }
 
-template <class Law, class Config>
-void check_law(const YamlSection& c, const Config& cfg) {
-  try {
-    const Law law(cfg);
-    (void)law;
-  } catch (const std::invalid_argument& e) {
-    c.fail("", e.what());
-  }
-}
-
 void describe_common(std::ostream& os, control::AdaptationForm form, const control::SecondOrderReferenceModel& m,
                      double k_p_sign, const control::SignalScaling& sc, const Vec& theta0) {
   os << "  order: 2\n  form: " << control::to_string(form) << "\n";
@@ -150,12 +150,7 @@ void describe_seed(std::ostream& os, const control::SeedLawConfig& s, bool cmrac
 
 control::MracSecondOrderConfig<false> parse_mrac_second_order(const YamlSection& c, double period_s) {
   control::MracSecondOrderConfig<false> m;
-  const Common common = parse_common(c, period_s);
-  m.form = common.form;
-  m.reference_model = common.model;
-  m.k_p_sign = common.k_p_sign;
-  m.scaling = common.scaling;
-  if (common.theta0) m.theta0 = *common.theta0;
+  apply(parse_common(c, period_s), m);
   if (m.form == control::AdaptationForm::robust) {
     m.robust = parse_robust(c, control::rho_sign(m.reference_model, m.k_p_sign));
     m.gamma_rho = c.number_or("gamma_rho", m.gamma_rho, kZeroToTwoClosed);
@@ -169,12 +164,7 @@ control::MracSecondOrderConfig<false> parse_mrac_second_order(const YamlSection&
 
 control::CmracSecondOrderConfig<false> parse_cmrac_second_order(const YamlSection& c, double period_s) {
   control::CmracSecondOrderConfig<false> m;
-  const Common common = parse_common(c, period_s);
-  m.form = common.form;
-  m.reference_model = common.model;
-  m.k_p_sign = common.k_p_sign;
-  m.scaling = common.scaling;
-  if (common.theta0) m.theta0 = *common.theta0;
+  apply(parse_common(c, period_s), m);
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
   m.identifier = parse_identifier<Identifier>(c);
   if (m.form == control::AdaptationForm::robust) {
