@@ -1,5 +1,6 @@
 #include "hal/hal_driver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -30,6 +31,28 @@ const char* to_string(ChannelStatus s) {
     case ChannelStatus::fault: return "fault";
   }
   return "?";
+}
+
+const char* to_string(LinkState s) {
+  switch (s) {
+    case LinkState::ok: return "ok";
+    case LinkState::warning: return "warning";
+    case LinkState::error_passive: return "error_passive";
+    case LinkState::bus_off: return "bus_off";
+    case LinkState::down: return "down";
+  }
+  return "?";
+}
+
+HalStatus link_status(LinkState s) {
+  switch (s) {
+    case LinkState::ok: return HalStatus::ok;
+    case LinkState::warning:
+    case LinkState::error_passive: return HalStatus::degraded;
+    case LinkState::bus_off:
+    case LinkState::down: return HalStatus::fault;
+  }
+  return HalStatus::fault;
 }
 
 const char* to_string(HalStatus s) {
@@ -106,6 +129,26 @@ void HalDriver::reset_counters() {
   out_counters_.fill({});
 }
 
+void HalDriver::describe_counters(CounterList& out) const {
+  out.emplace_back("reads", counters_.reads);
+  out.emplace_back("writes", counters_.writes);
+  out.emplace_back("transfer_failures", counters_.transfer_failures);
+  out.emplace_back("inactive_calls", counters_.inactive_calls);
+  out.emplace_back("safe_state_entries", counters_.safe_state_entries);
+  out.emplace_back("safe_state_unconfirmed", counters_.safe_state_unconfirmed);
+}
+
+void HalDriver::set_safe_state_budgets(double tick_budget_s, double exit_budget_s) {
+  // The drivers validate their configured budgets; this only keeps a NaN or
+  // a negative number from ever reaching a wait.
+  safe_tick_budget_s_ = std::isfinite(tick_budget_s) && tick_budget_s > 0.0 ? tick_budget_s : 0.0;
+  safe_exit_budget_s_ = std::isfinite(exit_budget_s) && exit_budget_s > 0.0 ? exit_budget_s : 0.0;
+}
+
+bool HalDriver::deliver_safe(std::span<const double> raw, std::span<SampleState> result, double) {
+  return emit(0.0, 0.0, raw, result);
+}
+
 HalStatus HalDriver::activate() {
   if (active_) return HalStatus::ok;
   activation_error_.clear();
@@ -116,6 +159,9 @@ HalStatus HalDriver::activate() {
   }
   active_ = true;
   safe_latched_ = false;
+  safe_confirmed_ = false;
+  safe_delivered_.fill(false);
+  link_state_ = LinkState::ok;
   for (std::size_t i = 0; i < n_inputs_; ++i) {
     inputs_[i] = InputReading{};
     ever_fresh_[i] = false;
@@ -124,11 +170,12 @@ HalStatus HalDriver::activate() {
   return HalStatus::ok;
 }
 
-void HalDriver::deactivate() {
-  if (!active_) return;
-  (void)safe_state();
+bool HalDriver::deactivate() {
+  if (!active_) return safe_confirmed_;
+  (void)deliver_safe_state(safe_exit_budget_s_);
   on_deactivate();
   active_ = false;
+  return safe_confirmed_;
 }
 
 HalStatus HalDriver::read(double t_s, double dt_s) {
@@ -148,7 +195,7 @@ HalStatus HalDriver::read(double t_s, double dt_s) {
     process_input(i, samples_[i], t_s);
     status = worst(status, from_channel(inputs_[i].status, inputs_[i].out_of_range));
   }
-  return status;
+  return worst(status, link_status(link_state_));
 }
 
 void HalDriver::process_input(std::size_t i, const RawSample& s, double t_s) {
@@ -186,18 +233,28 @@ HalStatus HalDriver::write(double t_s, double dt_s) {
     return HalStatus::inactive;
   }
   ++counters_.writes;
-  return send(t_s, dt_s);
+  return send(t_s, dt_s, -1.0);
 }
 
-HalStatus HalDriver::safe_state() {
+HalStatus HalDriver::safe_state() { return deliver_safe_state(safe_tick_budget_s_); }
+
+HalStatus HalDriver::safe_state(double max_wait_s) {
+  // NaN and negative waits become 0 (send once); never more than the tick budget.
+  const double wait = max_wait_s > 0.0 ? std::min(max_wait_s, safe_tick_budget_s_) : 0.0;
+  return deliver_safe_state(wait);
+}
+
+HalStatus HalDriver::deliver_safe_state(double budget_s) {
   if (!safe_latched_) ++counters_.safe_state_entries;
   safe_latched_ = true;
   if (!active_) return HalStatus::inactive;
   ++counters_.writes;
-  return send(0.0, 0.0);
+  const HalStatus status = send(0.0, 0.0, budget_s);
+  if (!safe_confirmed_) ++counters_.safe_state_unconfirmed;
+  return status;
 }
 
-HalStatus HalDriver::send(double t_s, double dt_s) {
+HalStatus HalDriver::send(double t_s, double dt_s, double budget_s) {
   std::array<ChannelStatus, kMaxOutputChannels> pre{};
   for (std::size_t i = 0; i < n_outputs_; ++i) {
     const OutputChannelConfig& c = out_config_[i];
@@ -224,8 +281,9 @@ HalStatus HalDriver::send(double t_s, double dt_s) {
     out_result_[i] = SampleState::error;
     commanded_[i] = false;
   }
-  const bool transfer_ok = emit(t_s, dt_s, std::span<const double>(raw_out_.data(), n_outputs_),
-                                std::span<SampleState>(out_result_.data(), n_outputs_));
+  const std::span<const double> raw(raw_out_.data(), n_outputs_);
+  const std::span<SampleState> result(out_result_.data(), n_outputs_);
+  const bool transfer_ok = budget_s >= 0.0 ? deliver_safe(raw, result, budget_s) : emit(t_s, dt_s, raw, result);
   HalStatus status = HalStatus::ok;
   if (!transfer_ok) {
     ++counters_.transfer_failures;
@@ -241,7 +299,18 @@ HalStatus HalDriver::send(double t_s, double dt_s) {
     if (o.out_of_range) ++n.out_of_range;
     status = worst(status, from_channel(o.status, o.out_of_range));
   }
-  return status;
+  if (safe_latched_) {
+    // A safe value took effect when the transfer accepted it on a link that
+    // carries frames; once it has, a later failure does not undo it.
+    const bool link_carries = link_status(link_state_) != HalStatus::fault;
+    bool all = true;
+    for (std::size_t i = 0; i < n_outputs_; ++i) {
+      if (link_carries && out_result_[i] == SampleState::fresh) safe_delivered_[i] = true;
+      all = all && safe_delivered_[i];
+    }
+    safe_confirmed_ = all;
+  }
+  return worst(status, link_status(link_state_));
 }
 
 }  // namespace cmracd::hal

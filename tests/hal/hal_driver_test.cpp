@@ -1,10 +1,14 @@
 // The HalDriver contract shared by every driver, through a scripted driver
 // whose hooks return what the test says: status rules, stale timeouts,
-// counters, output clamping, NaN commands, the safe-state latch.
+// counters, output clamping, NaN commands, the safe-state latch, its
+// confirmation and the wait budgets handed to deliver_safe(), the link
+// state folded into every status, the generic counter list.
 #include "hal/hal_driver.hpp"
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -27,6 +31,10 @@ class ScriptedDriver final : public HalDriver {
   bool open_ok = true;
   std::vector<double> sent;
   int emits = 0;
+  std::vector<double> safe_budgets;  // what deliver_safe() was given, in order
+
+  void budgets(double tick_s, double exit_s) { set_safe_state_budgets(tick_s, exit_s); }
+  void link(LinkState s) { set_link_state(s); }
 
  private:
   bool on_activate() override { return open_ok; }
@@ -40,6 +48,10 @@ class ScriptedDriver final : public HalDriver {
     sent.assign(raw.begin(), raw.end());
     for (auto& r : result) r = next_write;
     return transfer_ok;
+  }
+  bool deliver_safe(std::span<const double> raw, std::span<SampleState> result, double budget_s) override {
+    safe_budgets.push_back(budget_s);
+    return HalDriver::deliver_safe(raw, result, budget_s);  // the default: emit() once
   }
 };
 
@@ -204,6 +216,131 @@ TEST(HalDriver, SafeStateSendsAtOnceAndLatchesUntilReactivation) {
   d.write(0.002, 1e-3);
   EXPECT_DOUBLE_EQ(d.sent[0], 18.4);
   EXPECT_EQ(d.counters().safe_state_entries, 1u);
+}
+
+TEST(HalDriver, SafeStateIsConfirmedOnlyWhenEveryOutputTookIt) {
+  ScriptedDriver d({torque()}, {valve(), {"aux", LinearScaling::volts(0.0, 10.0), 0.0}});
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  EXPECT_FALSE(d.safe_state_confirmed());  // nothing delivered yet
+  d.next_write = SampleState::error;       // the transfer refuses it
+  EXPECT_EQ(d.safe_state(), HalStatus::fault);
+  EXPECT_FALSE(d.safe_state_confirmed());
+  EXPECT_EQ(d.counters().safe_state_unconfirmed, 1u);
+  // A later latched write that gets through confirms it.
+  d.next_write = SampleState::fresh;
+  EXPECT_EQ(d.write(0.001, 1e-3), HalStatus::ok);
+  EXPECT_TRUE(d.safe_state_confirmed());
+  // Once taken, a later refusal does not undo it (the outputs hold the safe value).
+  d.next_write = SampleState::error;
+  EXPECT_EQ(d.write(0.002, 1e-3), HalStatus::fault);
+  EXPECT_TRUE(d.safe_state_confirmed());
+  EXPECT_TRUE(d.deactivate());
+  EXPECT_EQ(d.counters().safe_state_unconfirmed, 1u);  // the exit's refused attempt: confirmed already, not counted
+  // Re-activation clears it.
+  d.next_write = SampleState::fresh;
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  EXPECT_FALSE(d.safe_state_confirmed());
+}
+
+TEST(HalDriver, DeactivateSaysWhetherTheSafeValuesTookEffect) {
+  ScriptedDriver d({torque()}, {valve()});
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  d.next_write = SampleState::error;
+  EXPECT_FALSE(d.deactivate());
+  EXPECT_FALSE(d.active());
+  EXPECT_FALSE(d.deactivate());  // inactive: sends nothing, repeats the last answer
+  EXPECT_EQ(d.emits, 1);
+  d.next_write = SampleState::fresh;
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  EXPECT_TRUE(d.deactivate());
+  EXPECT_TRUE(d.deactivate());
+}
+
+TEST(HalDriver, DeliverSafeIsGivenTheTickOrTheExitBudget) {
+  ScriptedDriver d({torque()}, {valve()});
+  d.budgets(0.002, 0.05);
+  EXPECT_DOUBLE_EQ(d.safe_state_tick_budget_s(), 0.002);
+  EXPECT_DOUBLE_EQ(d.safe_state_exit_budget_s(), 0.05);
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  (void)d.safe_state();       // the tick budget
+  (void)d.safe_state(0.001);  // less: kept
+  (void)d.safe_state(1.0);    // more: capped at the tick budget
+  (void)d.safe_state(-1.0);   // nonsense: no wait
+  (void)d.safe_state(kNaN);
+  d.deactivate();  // the exit budget
+  EXPECT_EQ(d.safe_budgets, (std::vector<double>{0.002, 0.001, 0.002, 0.0, 0.0, 0.05}));
+  // Budgets that are not finite and >= 0 become 0.
+  d.budgets(kNaN, -3.0);
+  EXPECT_EQ(d.safe_state_tick_budget_s(), 0.0);
+  EXPECT_EQ(d.safe_state_exit_budget_s(), 0.0);
+  // write() never goes through deliver_safe(), latched or not.
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  (void)d.write(0.0, 1e-3);
+  EXPECT_EQ(d.safe_budgets.size(), 6u);
+}
+
+TEST(HalDriver, TheLinkStateBoundsEveryStatus) {
+  ScriptedDriver d({torque()}, {valve()});
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  EXPECT_EQ(d.link_state(), LinkState::ok);
+  d.next_sample = {2.0, SampleState::fresh};
+  d.set_output(0, 10.0);
+  EXPECT_EQ(d.read(0.0, 1e-3), HalStatus::ok);
+  d.link(LinkState::warning);
+  EXPECT_EQ(d.read(0.001, 1e-3), HalStatus::degraded);
+  d.link(LinkState::error_passive);
+  EXPECT_EQ(d.read(0.002, 1e-3), HalStatus::degraded);
+  d.set_output(0, 10.0);
+  EXPECT_EQ(d.write(0.002, 1e-3), HalStatus::degraded);
+  d.link(LinkState::bus_off);
+  EXPECT_EQ(d.read(0.003, 1e-3), HalStatus::fault);
+  EXPECT_EQ(d.input(0).status, ChannelStatus::fresh);  // the channel itself is fine
+  d.link(LinkState::down);
+  EXPECT_EQ(d.read(0.004, 1e-3), HalStatus::fault);
+  d.set_output(0, 10.0);
+  EXPECT_EQ(d.write(0.004, 1e-3), HalStatus::fault);
+  // The transfer accepted the safe value, but a link that is down carries nothing.
+  EXPECT_EQ(d.safe_state(), HalStatus::fault);
+  EXPECT_FALSE(d.safe_state_confirmed());
+  d.link(LinkState::ok);
+  EXPECT_EQ(d.write(0.005, 1e-3), HalStatus::ok);
+  EXPECT_TRUE(d.safe_state_confirmed());
+  // Activation starts from ok.
+  d.link(LinkState::bus_off);
+  d.deactivate();
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  EXPECT_EQ(d.link_state(), LinkState::ok);
+}
+
+TEST(HalDriver, LinkStatesHaveNamesAndStatuses) {
+  EXPECT_STREQ(to_string(LinkState::ok), "ok");
+  EXPECT_STREQ(to_string(LinkState::warning), "warning");
+  EXPECT_STREQ(to_string(LinkState::error_passive), "error_passive");
+  EXPECT_STREQ(to_string(LinkState::bus_off), "bus_off");
+  EXPECT_STREQ(to_string(LinkState::down), "down");
+  EXPECT_EQ(link_status(LinkState::ok), HalStatus::ok);
+  EXPECT_EQ(link_status(LinkState::warning), HalStatus::degraded);
+  EXPECT_EQ(link_status(LinkState::error_passive), HalStatus::degraded);
+  EXPECT_EQ(link_status(LinkState::bus_off), HalStatus::fault);
+  EXPECT_EQ(link_status(LinkState::down), HalStatus::fault);
+}
+
+TEST(HalDriver, CountersAreListedByName) {
+  ScriptedDriver d({torque()}, {valve()});
+  (void)d.read(0.0, 1e-3);  // inactive
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  (void)d.read(0.0, 1e-3);
+  (void)d.read(0.001, 1e-3);
+  d.next_write = SampleState::error;
+  (void)d.safe_state();
+  CounterList list;
+  d.describe_counters(list);
+  const CounterList expected{{"reads", 2},           {"writes", 1},           {"transfer_failures", 0},
+                             {"inactive_calls", 1},  {"safe_state_entries", 1}, {"safe_state_unconfirmed", 1}};
+  EXPECT_EQ(list, expected);
+  // It appends: a caller may collect several lists into one.
+  d.describe_counters(list);
+  EXPECT_EQ(list.size(), 12u);
 }
 
 TEST(HalDriver, DeactivateDrivesOutputsSafe) {
