@@ -24,7 +24,7 @@ const char* to_string(Endian e);
 struct CanSignal {
   std::uint32_t id = 0;     // 11-bit (<= 0x7FF) or, with extended, 29-bit (<= 0x1FFFFFFF)
   bool extended = false;    // 29-bit identifier (CAN 2.0B)
-  std::uint8_t dlc = 8;     // the frame's data length, bytes (1..8): outputs are sent with it; a received frame needs only the signal's bytes
+  std::uint8_t dlc = 8;     // the frame's data length, bytes (1..8): outputs are sent with it, a received frame must have it
   std::uint8_t start_byte = 0;
   std::uint8_t length = 2;  // bytes: 1, 2 or 4
   Endian endian = Endian::little;

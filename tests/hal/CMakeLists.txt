@@ -24,10 +24,16 @@ cmracd_add_test(hal_water_brake_tests
   LIBS cmracd_hal cmracd_ident)
 
 # The SocketCAN driver over socketpair(AF_UNIX, SOCK_SEQPACKET) carrying
-# can_frame records (the CI kernel has no CAN), its codec, and its open path.
+# can_frame records (the CI kernel has no CAN), its codec, and its open path;
+# error frames and the link state, receive timestamps, reopening, and the
+# safe-state delivery over a full queue.
 cmracd_add_test(hal_socketcan_tests
   SOURCES
     socketcan_signal_test.cpp
     socketcan_driver_test.cpp
+    socketcan_error_frame_test.cpp
+    socketcan_timestamp_test.cpp
+    socketcan_reopen_test.cpp
+    socketcan_safe_state_test.cpp
     socketcan_allocation_test.cpp
   LIBS cmracd_hal cmracd_allocation_counter)

@@ -83,15 +83,29 @@ TEST(SocketCanDriver, NoFrameIsStaleThenAFaultAfterTheTimeout) {
   EXPECT_DOUBLE_EQ(d.input(0).value, 5000.0);
 }
 
-TEST(SocketCanDriver, AFrameTooShortForASignalIsAnErrorSample) {
+TEST(SocketCanDriver, AFrameWhoseLengthIsNotItsDlcIsRefusedAndCounted) {
   FakeBus bus;
-  SocketCanDriver d(brake_module(), bus.opener());
+  SocketCanDriver d(brake_module(), bus.opener());  // 0x181: dlc 4
   ASSERT_EQ(d.activate(), HalStatus::ok);
-  bus.send(0x181, {0x88, 0x13});  // torque's bytes only; speed's 2..3 missing
-  EXPECT_EQ(d.read(0.0, kDt), HalStatus::fault);
-  EXPECT_EQ(d.input(0).status, ChannelStatus::fresh);
+  bus.send(0x181, {0x88, 0x13, 0x05, 0xDC});
+  ASSERT_EQ(d.read(0.0, kDt), HalStatus::ok);
+  // Two bytes: torque's bytes 0..1 are there, but the frame is not the
+  // configured 4-byte frame: both its signals are error samples, counted once.
+  bus.send(0x181, {0x10, 0x27});
+  EXPECT_EQ(d.read(0.001, kDt), HalStatus::fault);
+  EXPECT_EQ(d.input(0).status, ChannelStatus::fault);
   EXPECT_EQ(d.input(1).status, ChannelStatus::fault);
-  EXPECT_EQ(d.can_counters().short_frames, 1u);
+  EXPECT_EQ(d.can_counters().dlc_mismatches, 1u);
+  // Eight bytes (every signal fits): refused just the same.
+  bus.send(0x181, {0x10, 0x27, 0x05, 0xDC, 0, 0, 0, 0});
+  EXPECT_EQ(d.read(0.002, kDt), HalStatus::fault);
+  EXPECT_EQ(d.input(0).status, ChannelStatus::fault);
+  EXPECT_EQ(d.can_counters().dlc_mismatches, 2u);
+  // The configured length again: fresh (10000 mV = 5000 Nm, not the refused frames' value held).
+  bus.send(0x181, {0x10, 0x27, 0x05, 0xDC});
+  EXPECT_EQ(d.read(0.003, kDt), HalStatus::ok);
+  EXPECT_DOUBLE_EQ(d.input(0).value, 5000.0);
+  EXPECT_EQ(d.can_counters().frames_received, 4u);
 }
 
 TEST(SocketCanDriver, OutputsArrivePackedInTheirFrameOncePerWrite) {
@@ -170,7 +184,7 @@ TEST(SocketCanDriver, AFullQueueIsACountedErrorAndNeverBlocks) {
   EXPECT_EQ(d.output(0).status, ChannelStatus::fresh);
 }
 
-TEST(SocketCanDriver, AClosedPeerIsAFaultNotACrash) {
+TEST(SocketCanDriver, AClosedPeerIsAFaultNotACrashAndTheLinkIsDown) {
   FakeBus bus;
   SocketCanDriver d(brake_module(), bus.opener());
   ASSERT_EQ(d.activate(), HalStatus::ok);
@@ -181,10 +195,26 @@ TEST(SocketCanDriver, AClosedPeerIsAFaultNotACrash) {
   EXPECT_EQ(d.output(0).status, ChannelStatus::fault);
   EXPECT_EQ(d.can_counters().send_errors, 1u);
   EXPECT_EQ(d.counters().transfer_failures, 1u);
-  // recvmsg(): 0 bytes, the peer is gone: a failed transfer.
+  EXPECT_EQ(d.link_state(), LinkState::down);
+  EXPECT_EQ(d.can_counters().link_down, 1u);
+  // Down: the read has nothing to receive on (the reopen is not due yet).
   EXPECT_EQ(d.read(0.0, kDt), HalStatus::fault);
-  EXPECT_EQ(d.can_counters().receive_errors, 1u);
   EXPECT_EQ(d.counters().transfer_failures, 2u);
+  EXPECT_EQ(d.can_counters().receive_errors, 0u);
+}
+
+TEST(SocketCanDriver, APeerClosingUnderAReadIsAReceiveErrorAndTheLinkIsDown) {
+  FakeBus bus;
+  SocketCanDriver d(brake_module(), bus.opener());
+  ASSERT_EQ(d.activate(), HalStatus::ok);
+  bus.send(0x181, {0x88, 0x13, 0x05, 0xDC});
+  bus.close_peer();
+  // The frame queued before the close is still read; then recvmsg() gives 0 bytes.
+  EXPECT_EQ(d.read(0.0, kDt), HalStatus::fault);
+  EXPECT_EQ(d.input(0).status, ChannelStatus::fresh);
+  EXPECT_EQ(d.can_counters().receive_errors, 1u);
+  EXPECT_EQ(d.link_state(), LinkState::down);
+  EXPECT_EQ(d.counters().transfer_failures, 1u);
 }
 
 TEST(SocketCanDriver, ARecordThatIsNotACanFrameIsAReceiveError) {
@@ -200,6 +230,11 @@ TEST(SocketCanDriver, ARecordThatIsNotACanFrameIsAReceiveError) {
   ASSERT_EQ(::send(bus.peer_fd(), fd_frame, sizeof fd_frame, 0), 72);
   EXPECT_EQ(d.read(0.001, kDt), HalStatus::fault);
   EXPECT_EQ(d.can_counters().receive_errors, 2u);
+  // A bad record is not a dead socket: the link stays up and the next frame is read.
+  EXPECT_EQ(d.link_state(), LinkState::ok);
+  EXPECT_EQ(d.can_counters().link_down, 0u);
+  bus.send(0x181, {0x88, 0x13, 0x05, 0xDC});
+  EXPECT_EQ(d.read(0.002, kDt), HalStatus::ok);
 }
 
 TEST(SocketCanDriver, AReadTakesAtMostMaxFramesPerTick) {
@@ -295,6 +330,23 @@ TEST(SocketCanDriverConfig, LayoutRulesNameTheirField) {
   c = brake_module();
   c.max_frames_per_tick = 0;
   EXPECT_EQ(rejected(c), "socketcan.max_frames_per_tick: must be in [1, 4096], got 0");
+  c = brake_module();
+  c.safe_state.tick_budget_s = 0.2;
+  EXPECT_EQ(rejected(c), "socketcan.safe_state.tick_budget_s: must be in [0, 0.1], got 0.2");
+  c = brake_module();
+  c.safe_state.exit_budget_s = -1.0;
+  EXPECT_EQ(rejected(c), "socketcan.safe_state.exit_budget_s: must be in [0, 10], got -1");
+  c.safe_state.exit_budget_s = std::nan("");
+  EXPECT_EQ(rejected(c), "socketcan.safe_state.exit_budget_s: must be in [0, 10], got nan");
+  c = brake_module();
+  c.reopen.max_attempts = -1;
+  EXPECT_EQ(rejected(c), "socketcan.reopen.max_attempts: must be in [0, 1000000], got -1");
+  c = brake_module();
+  c.reopen.initial_backoff_s = 0.0;
+  EXPECT_EQ(rejected(c), "socketcan.reopen.initial_backoff_s: must be in (0, 3600], got 0");
+  c = brake_module();
+  c.reopen.max_backoff_s = 0.05;  // below the initial 0.1
+  EXPECT_EQ(rejected(c), "socketcan.reopen.max_backoff_s: must be in [initial_backoff_s, 3600] = [0.1, 3600], got 0.05");
   c = brake_module();
   c.outputs[0].channel.safe_value = 11.0;  // the base class's channel rules still apply
   EXPECT_EQ(rejected(c), "socketcan.outputs[0].safe_value: must lie in the engineering range [0, 10], got 11");
