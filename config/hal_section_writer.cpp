@@ -191,6 +191,17 @@ YAML::Node socketcan_section(const hal::socketcan::SocketCanDriverConfig& c) {
   YAML::Node n;
   n["interface"] = c.interface;
   n["max_frames_per_tick"] = c.max_frames_per_tick;
+  YAML::Node safe;
+  safe["tick_budget_s"] = num(c.safe_state.tick_budget_s);
+  safe["exit_budget_s"] = num(c.safe_state.exit_budget_s);
+  safe.SetStyle(YAML::EmitterStyle::Flow);
+  n["safe_state"] = safe;
+  YAML::Node reopen;
+  reopen["max_attempts"] = c.reopen.max_attempts;
+  reopen["initial_backoff_s"] = num(c.reopen.initial_backoff_s);
+  reopen["max_backoff_s"] = num(c.reopen.max_backoff_s);
+  reopen.SetStyle(YAML::EmitterStyle::Flow);
+  n["reopen"] = reopen;
   n["inputs"] = YAML::Node(YAML::NodeType::Sequence);
   for (const auto& in : c.inputs) {
     YAML::Node m = input_channel(in.channel);

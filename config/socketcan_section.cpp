@@ -1,6 +1,7 @@
 #include "config/socketcan_section.hpp"
 
 #include <memory>
+#include <optional>
 
 #include "config/channel_section.hpp"
 #include "config/hal_field_mapping.hpp"
@@ -44,6 +45,19 @@ sc::SocketCanDriverConfig parse_socketcan(const YamlSection& s) {
   sc::SocketCanDriverConfig c;
   c.interface = s.text_or("interface", c.interface);
   c.max_frames_per_tick = static_cast<int>(s.integer_or("max_frames_per_tick", c.max_frames_per_tick, 1, 4096));
+  if (const std::optional<YamlSection> b = s.section_if("safe_state")) {
+    c.safe_state.tick_budget_s = b->number_or("tick_budget_s", c.safe_state.tick_budget_s, Range::closed(0.0, 0.1));
+    c.safe_state.exit_budget_s = b->number_or("exit_budget_s", c.safe_state.exit_budget_s, Range::closed(0.0, 10.0));
+    b->finish();
+  }
+  if (const std::optional<YamlSection> r = s.section_if("reopen")) {
+    c.reopen.max_attempts = static_cast<int>(r->integer_or("max_attempts", c.reopen.max_attempts, 0, 1000000));
+    c.reopen.initial_backoff_s =
+        r->number_or("initial_backoff_s", c.reopen.initial_backoff_s, Range::open_closed(0.0, 3600.0));
+    // >= initial_backoff_s: hal's rule, reported at this key.
+    c.reopen.max_backoff_s = r->number_or("max_backoff_s", c.reopen.max_backoff_s, Range::open_closed(0.0, 3600.0));
+    r->finish();
+  }
   const std::vector<YamlSection> inputs = s.sections("inputs");
   const std::vector<YamlSection> outputs = s.sections("outputs");
   check_count(s, "inputs", inputs, hal::kMaxInputChannels);

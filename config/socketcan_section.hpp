@@ -6,6 +6,8 @@
 //   socketcan:
 //     interface: can0
 //     max_frames_per_tick: 64
+//     safe_state: {tick_budget_s: 0.0002, exit_budget_s: 0.05}     # optional
+//     reopen: {max_attempts: 10, initial_backoff_s: 0.1, max_backoff_s: 5}   # optional
 //     inputs:
 //       - name: torque_nm
 //         scaling: {kind: load_cell_0_10v, full_scale_nm: 5000}

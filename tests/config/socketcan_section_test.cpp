@@ -111,6 +111,29 @@ TEST(SocketCanSection, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(f.endian, sc::Endian::little);
   EXPECT_FALSE(f.is_signed);
   EXPECT_EQ(f.offset, 0.0);
+  EXPECT_EQ(c.safe_state.tick_budget_s, 0.0002);
+  EXPECT_EQ(c.safe_state.exit_budget_s, 0.05);
+  EXPECT_EQ(c.reopen.max_attempts, 10);
+  EXPECT_EQ(c.reopen.initial_backoff_s, 0.1);
+  EXPECT_EQ(c.reopen.max_backoff_s, 5.0);
+}
+
+TEST(SocketCanSection, SafeStateBudgetsAndTheReopenPolicy) {
+  const HalSelection h = parse(with("max_frames_per_tick: 16\n",
+                                    "max_frames_per_tick: 16\n"
+                                    "    safe_state: {tick_budget_s: 0.0005, exit_budget_s: 0.2}\n"
+                                    "    reopen: {max_attempts: 3, initial_backoff_s: 0.25, max_backoff_s: 2}\n"));
+  const sc::SocketCanDriverConfig& c = h.socketcan;
+  EXPECT_EQ(c.safe_state.tick_budget_s, 0.0005);
+  EXPECT_EQ(c.safe_state.exit_budget_s, 0.2);
+  EXPECT_EQ(c.reopen.max_attempts, 3);
+  EXPECT_EQ(c.reopen.initial_backoff_s, 0.25);
+  EXPECT_EQ(c.reopen.max_backoff_s, 2.0);
+  // Each key alone; the others keep their defaults.
+  const HalSelection one = parse(with("max_frames_per_tick: 16\n", "max_frames_per_tick: 16\n    reopen: {max_attempts: 0}\n"));
+  EXPECT_EQ(one.socketcan.reopen.max_attempts, 0);
+  EXPECT_EQ(one.socketcan.reopen.initial_backoff_s, 0.1);
+  EXPECT_EQ(one.socketcan.safe_state.exit_budget_s, 0.05);
 }
 
 struct Case {
@@ -219,6 +242,41 @@ TEST(SocketCanSectionErrors, MissingPiecesAndChannelRules) {
   EXPECT_EQ(e.line(), 2);  // an absent key: the line where the hal: mapping's keys start
 }
 
+TEST(SocketCanSectionErrors, SafeStateAndReopenKeys) {
+  const std::string at = "max_frames_per_tick: 16\n";
+  auto plus = [&](const std::string& extra) { return at + "    " + extra + "\n"; };
+  expect_case({at, plus("safe_state: {tick_budget_s: 0.2}"), "hal.socketcan.safe_state.tick_budget_s",
+               "must be in [0, 0.1], got 0.2", "tick_budget_s"});
+  expect_case({at, plus("safe_state: {exit_budget_s: -1}"), "hal.socketcan.safe_state.exit_budget_s",
+               "must be in [0, 10], got -1", "exit_budget_s"});
+  expect_case({at, plus("safe_state: {exit_budget: 1}"), "hal.socketcan.safe_state.exit_budget", "unknown key",
+               "exit_budget", true});
+  expect_case({at, plus("reopen: {max_attempts: -1}"), "hal.socketcan.reopen.max_attempts",
+               "must be an integer in [0, 1000000], got -1", "max_attempts"});
+  expect_case({at, plus("reopen: {initial_backoff_s: 0}"), "hal.socketcan.reopen.initial_backoff_s",
+               "must be in (0, 3600], got 0", "initial_backoff_s"});
+  expect_case({at, plus("reopen: 3"), "hal.socketcan.reopen", "must be a mapping of keys to values", "reopen: 3", true});
+  // Between keys (hal's rule, at the key): the cap below the first wait.
+  expect_case({at, plus("reopen: {initial_backoff_s: 1, max_backoff_s: 0.5}"), "hal.socketcan.reopen.max_backoff_s",
+               "must be in [initial_backoff_s, 3600] = [1, 3600], got 0.5", "reopen:"});
+}
+
+TEST(SocketCanSection, SafeStateAndReopenRoundTripThroughCheckConfig) {
+  const std::string text = with("max_frames_per_tick: 16\n",
+                                "max_frames_per_tick: 16\n"
+                                "    safe_state: {tick_budget_s: 0.0003, exit_budget_s: 0.125}\n"
+                                "    reopen: {max_attempts: 7, initial_backoff_s: 0.05, max_backoff_s: 1.5}\n");
+  const HalSelection h = parse(text);
+  YAML::Node root;
+  root["hal"] = hal_to_yaml(h);
+  const HalSelection again = parse(YAML::Dump(root));
+  EXPECT_EQ(again.socketcan.safe_state.tick_budget_s, 0.0003);
+  EXPECT_EQ(again.socketcan.safe_state.exit_budget_s, 0.125);
+  EXPECT_EQ(again.socketcan.reopen.max_attempts, 7);
+  EXPECT_EQ(again.socketcan.reopen.initial_backoff_s, 0.05);
+  EXPECT_EQ(again.socketcan.reopen.max_backoff_s, 1.5);
+}
+
 // --- The shipped hardware profiles ---------------------------------------
 
 std::string profile_path(const std::string& name) { return std::string(CMRACD_PROFILES_DIR) + "/" + name + ".yaml"; }
@@ -240,6 +298,11 @@ using test::expect_same;  // LinearScaling (tests/support/scaling_expect.hpp)
 void expect_same(const sc::SocketCanDriverConfig& a, const sc::SocketCanDriverConfig& b) {
   EXPECT_EQ(a.interface, b.interface);
   EXPECT_EQ(a.max_frames_per_tick, b.max_frames_per_tick);
+  EXPECT_EQ(a.safe_state.tick_budget_s, b.safe_state.tick_budget_s);
+  EXPECT_EQ(a.safe_state.exit_budget_s, b.safe_state.exit_budget_s);
+  EXPECT_EQ(a.reopen.max_attempts, b.reopen.max_attempts);
+  EXPECT_EQ(a.reopen.initial_backoff_s, b.reopen.initial_backoff_s);
+  EXPECT_EQ(a.reopen.max_backoff_s, b.reopen.max_backoff_s);
   ASSERT_EQ(a.inputs.size(), b.inputs.size());
   for (std::size_t i = 0; i < a.inputs.size(); ++i) {
     EXPECT_EQ(a.inputs[i].channel.name, b.inputs[i].channel.name);
