@@ -148,6 +148,8 @@ YAML::Node sim_section(const sim::SimDriverConfig& c) {
     if (n[list].size() == 0) n[list].SetStyle(YAML::EmitterStyle::Flow);  // "faults: []", not a dangling []
   n["measurement"] = input_channel(c.measurement);
   n["command"] = output_channel(c.command);
+  if (c.estop) n["estop"] = input_channel(*c.estop);
+  if (c.watchdog) n["watchdog"] = output_channel(*c.watchdog);
   if (c.actuator_transducer) n["actuator_transducer"] = scaling(*c.actuator_transducer);
   if (c.sensor_transducer) n["sensor_transducer"] = scaling(*c.sensor_transducer);
   return n;

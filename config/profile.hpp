@@ -8,6 +8,7 @@
 
 #include "config/controller_spec.hpp"
 #include "config/hal_section.hpp"
+#include "config/supervisor_section.hpp"
 #include "control/output_chain.hpp"
 #include "control/prefilter.hpp"
 #include "control/reference_program.hpp"
@@ -51,6 +52,7 @@ struct Profile {
   control::PrefilterConfig prefilter;
   ControllerSpec controller;
   control::OutputChainConfig output;
+  SupervisorSection supervisor;  // supervisor: (defaults when absent) and its fallback controller
   LogSettings log;
   SummarySettings summary;
 };

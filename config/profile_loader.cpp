@@ -90,6 +90,7 @@ Profile parse_document(const YAML::Node& doc, const std::string& file) {
     root.fail("reference", "the propeller law needs loop.speed_channel (the shaft speed input)");
   p.controller = parse_controller(root.section("controller"), p.period_s);
   p.output = parse_output(root.section("output"), p.period_s);
+  p.supervisor = parse_supervisor(root.section_if("supervisor"), p.period_s);
 
   if (const auto log = root.section_if("log")) {
     p.log.decimation = static_cast<int>(log->integer_or("decimation", 1, 1, 1000000));
@@ -130,6 +131,7 @@ std::string describe(const Profile& p) {
   os << describe(p.controller);
   os << "output:\n  min: " << p.output.u_min << "\n  max: " << p.output.u_max << "\n";
   if (std::isfinite(p.output.rate_limit_per_s)) os << "  rate_limit_per_s: " << p.output.rate_limit_per_s << "\n";
+  os << describe(p.supervisor);
   os << "log:\n  decimation: " << p.log.decimation << "\n  ring_capacity: " << p.log.ring_capacity << "\n";
   os << "summary:\n  warmup_s: " << p.summary.warmup_s << "\n  settling_band: " << p.summary.settling_band << "\n";
   return os.str();

@@ -67,7 +67,7 @@ const std::vector<std::string>& parameter_names() {
 
 const std::vector<std::string>& fault_names() {
   static const std::vector<std::string> names =
-      names_of<sim::FaultKind>(static_cast<int>(sim::FaultKind::actuator_stuck) + 1);
+      names_of<sim::FaultKind>(static_cast<int>(sim::FaultKind::stall) + 1);
   return names;
 }
 
@@ -165,9 +165,11 @@ std::vector<sim::FaultEvent> parse_faults(const YamlSection& simsec) {
     event.start_s = e.number("start_s", Range::non_negative());
     event.duration_s = bound_or(e, "duration_s", kInf, Range::positive(), kInf);  // absent or none: to the end
     // Raw units. stuck: absent holds the sample of the fault's first tick.
-    if (event.kind == sim::FaultKind::out_of_range) event.value = e.number("value", Range::any());
+    if (event.kind == sim::FaultKind::out_of_range || event.kind == sim::FaultKind::spike)
+      event.value = e.number("value", Range::any());
+    else if (event.kind == sim::FaultKind::stall) event.value = e.number("value", Range::open_closed(0.0, 60.0));
     else if (event.kind == sim::FaultKind::stuck) event.value = e.number_or("value", event.value, Range::any());
-    else if (e.has("value")) e.fail("value", "applies only to faults of kind stuck and out_of_range");
+    else if (e.has("value")) e.fail("value", "applies only to faults of kind stuck, out_of_range, spike and stall");
     e.finish();
     out.push_back(event);
   }
@@ -209,6 +211,17 @@ sim::SimDriverConfig parse_sim(const YamlSection& s, double period_s) {
   }
   if (const auto m = from_preset ? s.section_if("command") : std::optional(s.section("command"))) {
     c.command = read_output_channel(*m, from_preset ? &base.command : nullptr);
+    m->finish();
+  }
+  // The bench's digital channels for the supervisor (e-stop in, watchdog out): optional.
+  if (const auto m = s.section_if("estop")) {
+    const hal::InputChannelConfig base_estop = c.estop.value_or(sim::SimDriver::digital_input("estop"));
+    c.estop = read_input_channel(*m, &base_estop);
+    m->finish();
+  }
+  if (const auto m = s.section_if("watchdog")) {
+    const hal::OutputChannelConfig base_watchdog = c.watchdog.value_or(sim::SimDriver::digital_output("watchdog"));
+    c.watchdog = read_output_channel(*m, &base_watchdog);
     m->finish();
   }
   if (const auto t = s.section_if("actuator_transducer")) c.actuator_transducer = parse_scaling(*t);

@@ -1,5 +1,15 @@
 # daemon/: the loop, its clocks, telemetry and the cmracd executable.
 find_package(Threads REQUIRED)
+# The supervisor: state machine, detectors, reactions (docs/supervisor.md).
+# Its own library below config/, which maps the profile's section onto it.
+add_library(cmracd_supervisor STATIC
+  supervisor/supervisor.cpp
+  supervisor/names.cpp
+  supervisor/fault_report.cpp
+)
+target_include_directories(cmracd_supervisor PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cmracd_supervisor PUBLIC cmracd_control cmracd_hal PRIVATE cmracd_warnings)
+
 add_library(cmracd_daemon_core STATIC
   loop_clock.cpp
   csv_log_writer.cpp
@@ -12,7 +22,7 @@ add_library(cmracd_daemon_core STATIC
   realtime_setup.cpp
 )
 target_include_directories(cmracd_daemon_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cmracd_daemon_core PUBLIC cmracd_control cmracd_hal cmracd_config Threads::Threads PRIVATE cmracd_warnings)
+target_link_libraries(cmracd_daemon_core PUBLIC cmracd_control cmracd_hal cmracd_config cmracd_supervisor Threads::Threads PRIVATE cmracd_warnings)
 
 add_executable(cmracd main.cpp)
 target_compile_definitions(cmracd PRIVATE CMRACD_VERSION="${PROJECT_VERSION}")

@@ -4,12 +4,14 @@
 // indirect call, no allocation — around any law of control/ with the
 // Config + State + `double step(State&, const ControlInput&) const` shape.
 // The law and its state are built at configure time.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "control/controller_io.hpp"
+#include "control/law_resume.hpp"
 
 namespace cmracd::daemon {
 
@@ -28,6 +30,11 @@ class ControllerSlot {
   void set_names(TelemetryNames n) { names_ = std::move(n); }
   // Restart from an operating point: output y0, command u0, reference r0.
   virtual void reset(double y0, double u0, double r0) = 0;
+  // Re-entry after a gap (control/law_resume.hpp): adapted parameters and
+  // estimates kept, signals re-seated at the operating point.
+  virtual void resume(double y0, double u0, double r0) = 0;
+  // Ticks of fresh samples the law needs after resume() before it may adapt.
+  virtual std::int64_t refill_ticks() const = 0;
   virtual double step(const control::ControlInput& in) = 0;
   virtual const control::ControlTelemetry& telemetry() const = 0;
 
@@ -50,6 +57,8 @@ class LawSlot final : public ControllerSlot {
       state_ = law_.initial_state(y0);
     }
   }
+  void resume(double y0, double u0, double r0) override { state_ = control::resume_state(law_, state_, y0, u0, r0); }
+  std::int64_t refill_ticks() const override { return control::refill_ticks(law_); }
   double step(const control::ControlInput& in) override { return law_.step(state_, in); }
   const control::ControlTelemetry& telemetry() const override { return state_.telemetry; }
 

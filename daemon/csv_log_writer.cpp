@@ -15,7 +15,7 @@ std::string csv_header(const CsvColumns& c) {
   for (const auto& n : c.theta_names) h += "," + n;
   for (const auto& n : c.estimate_names) h += "," + n;
   for (const auto& n : c.closed_loop_names) h += "," + n;
-  h += ",saturated,rate_limited,control_flags,supervisor_state\n";
+  h += ",saturated,rate_limited,control_flags,supervisor_state,active_faults\n";
   return h;
 }
 
@@ -75,6 +75,8 @@ int format_csv_line(const CsvColumns& c, const TelemetryRecord& r, char* buf, in
   b.integer(r.control_flags);
   b.put(',');
   b.integer(r.supervisor_state);
+  b.put(',');
+  b.integer(r.active_faults);
   b.put('\n');
   return static_cast<int>(b.end() - buf);
 }

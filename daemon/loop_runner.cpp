@@ -12,17 +12,26 @@ LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, st
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
   const std::int64_t start_ns = clock.now_ns() + period_ns;  // first tick one period from now
   double latency_sum = 0.0;
-  for (std::int64_t k = 0; k < ticks; ++k) {
+  std::int64_t k = 0;
+  while (k < ticks) {
     if (stop && stop->load(std::memory_order_relaxed)) break;
     const std::int64_t deadline = start_ns + k * period_ns;
     const std::int64_t woke = clock.sleep_until(deadline);
     const std::int64_t latency = woke - deadline;
     latency_sum += static_cast<double>(latency);
     if (latency > st.max_latency_ns) st.max_latency_ns = latency;
-    if (latency >= period_ns) ++st.overruns;
     if (histogram) histogram->add(latency);
-    pipeline.tick(k);
+    // Skip the deadlines that passed while we were late; never past the run's end.
+    std::int64_t missed = latency >= period_ns ? latency / period_ns : 0;
+    if (missed > ticks - 1 - k) missed = ticks - 1 - k;
+    if (missed > 0) {
+      ++st.overruns;
+      st.skipped_ticks += missed;
+      k += missed;
+    }
+    pipeline.tick(k, missed);
     ++st.ticks;
+    ++k;
   }
   st.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   st.mean_latency_ns = st.ticks ? latency_sum / static_cast<double>(st.ticks) : 0.0;

@@ -48,11 +48,11 @@ int run(const cmracd::daemon::CommandLine& cli) {
   options.log_file = cli.log_file;
   options.stop = &g_stop;
   // An ActivationError or RealtimeError reaches main's handler: its message, exit code 1.
-  const daemon::ProfileRunResult r = run.run(options);
+  daemon::ProfileRunResult r = run.run(options);
+  r.extra.supervisor = &r.supervisor;
 
   std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
             << r.summary.to_text(r.extra);
-  if (r.fault_ticks > 0) std::cout << "measurement faults: " << r.fault_ticks << " ticks at the safe value\n";
   if (summary_out.is_open()) {
     summary_out << r.summary.to_json(r.extra);
     if (!summary_out.flush()) {
@@ -60,7 +60,8 @@ int run(const cmracd::daemon::CommandLine& cli) {
       return 1;
     }
   }
-  return 0;
+  // A run that went through a fault never exits 0 (docs/supervisor.md, "Exit codes").
+  return r.supervisor.went_wrong() ? 3 : 0;
 }
 
 }  // namespace

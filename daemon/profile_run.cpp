@@ -11,11 +11,19 @@
 
 namespace cmracd::daemon {
 
+namespace {
+constexpr std::size_t kEventRingCapacity = 4096;
+}
+
 ProfileRun::ProfileRun(const config::Profile& profile)
     : profile_(profile),
       bench_(make_bench(profile)),
       controller_(make_controller(profile.controller)),
-      pipeline_config_(make_pipeline_config(profile, *bench_.driver)) {}
+      fallback_(profile.supervisor.fallback ? make_controller(*profile.supervisor.fallback) : nullptr),
+      pipeline_config_(make_pipeline_config(profile, *bench_.driver)) {
+  // Build the pipeline once now (its supervisor too), so that a rule they check fails at configure time.
+  (void)TickPipeline(pipeline_config_, *bench_.driver, *controller_, fallback_.get(), nullptr, nullptr, nullptr);
+}
 
 ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   std::unique_ptr<SpscRing<TelemetryRecord>> ring;
@@ -33,7 +41,9 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   // On the virtual clock there is no deadline to protect: the log ring waits
   // instead of dropping, so a tuning log is whole. The real clock drops and counts.
   run_config.lossless_log = options.virtual_clock;
-  TickPipeline pipeline(run_config, *bench_.driver, *controller_, ring.get(), bench_.truth);
+  // Supervisor events: drained into the summary after the run (a full ring drops and counts).
+  SpscRing<supervisor::Event> events(kEventRingCapacity);
+  TickPipeline pipeline(run_config, *bench_.driver, *controller_, fallback_.get(), ring.get(), &events, bench_.truth);
   if (writer) writer->start();
 
   const std::int64_t ticks = options.duration_s
@@ -67,6 +77,14 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   result.fault_ticks = pipeline.fault_ticks();
   result.extra.latency = result.latency.get();
   result.extra.overruns = result.stats.overruns;
+  const supervisor::Supervisor& sup = pipeline.supervisor();
+  result.supervisor.final_state = sup.state();
+  result.supervisor.tally = sup.tally();
+  result.supervisor.active_at_end = sup.active_faults();
+  result.supervisor.missed_deadlines = result.stats.skipped_ticks;
+  supervisor::Event e;
+  while (events.try_pop(e)) result.supervisor.events.push_back(e);
+  result.supervisor.events_dropped = events.dropped();
   return result;
 }
 

@@ -17,6 +17,7 @@
 #include "daemon/bench_factory.hpp"
 #include "daemon/loop_runner.hpp"
 #include "daemon/run_summary.hpp"
+#include "daemon/supervisor/fault_report.hpp"
 
 namespace cmracd::daemon {
 
@@ -32,6 +33,9 @@ struct ProfileRunResult {
   RunSummary summary;
   RunSummary::Extra extra;  // on the real clock extra.latency points at `latency` below
   std::uint64_t fault_ticks = 0;
+  // Final state, faults per class, events. extra.supervisor is left null:
+  // point it here (after any move of the result) to have it in the summary.
+  supervisor::FaultReport supervisor;
   std::unique_ptr<LatencyHistogram> latency;  // real clock only
 };
 
@@ -54,6 +58,7 @@ class ProfileRun {
   const config::Profile& profile_;
   Bench bench_;
   std::unique_ptr<ControllerSlot> controller_;
+  std::unique_ptr<ControllerSlot> fallback_;  // supervisor.fallback, or null
   PipelineConfig pipeline_config_;
 };
 

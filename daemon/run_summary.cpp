@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "daemon/json_number.hpp"
+
 namespace cmracd::daemon {
 
 void RunSummary::add(double t_s, double setpoint, double y, double e_c, bool limited, const double* theta,
@@ -83,12 +85,7 @@ void RunSummary::finish(double t_end_s) {
 double RunSummary::rms_error() const { return counted_ ? std::sqrt(sum_sq_ / static_cast<double>(counted_)) : 0.0; }
 
 namespace {
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
+std::string num(double v) { return json_number(v); }
 }  // namespace
 
 std::string RunSummary::to_json(const Extra& x) const {
@@ -120,6 +117,7 @@ std::string RunSummary::to_json(const Extra& x) const {
          ", \"max\": " + num(static_cast<double>(h.max_ns()) / 1000.0) + ", \"overruns\": " +
          std::to_string(x.overruns) + "},\n";
   }
+  if (x.supervisor) j += "  \"supervisor\": " + x.supervisor->to_json() + ",\n";
   j += "  \"parameter_ranges\": [";
   for (int i = 0; i < n_theta_; ++i)
     j += std::string(i ? ", " : "") + "[" + num(theta_min(i)) + ", " + num(theta_max(i)) + "]";
@@ -147,6 +145,7 @@ std::string RunSummary::to_text(const Extra& x) const {
                   static_cast<double>(h.max_ns()) / 1000.0, static_cast<long long>(x.overruns));
     t += b;
   }
+  if (x.supervisor) t += x.supervisor->to_text();
   for (int i = 0; i < n_steps_; ++i) {
     const auto& s = steps_[static_cast<std::size_t>(i)];
     std::snprintf(b, sizeof b, "step %d at %.3f s: %.6g -> %.6g, overshoot %.2f %%, settling %s\n", i + 1, s.t_start_s,

@@ -9,6 +9,7 @@
 
 #include "control/controller_io.hpp"
 #include "daemon/latency_histogram.hpp"
+#include "daemon/supervisor/fault_report.hpp"
 
 namespace cmracd::daemon {
 
@@ -63,6 +64,7 @@ class RunSummary {
     // after the next deadline had passed.
     const LatencyHistogram* latency = nullptr;
     std::int64_t overruns = 0;
+    const supervisor::FaultReport* supervisor = nullptr;  // the supervisor's part, when given
   };
   std::string to_json(const Extra& extra) const;
   std::string to_text(const Extra& extra) const;

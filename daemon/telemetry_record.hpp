@@ -24,7 +24,8 @@ struct TelemetryRecord {
   std::array<double, control::kMaxTelemetryParameters> estimates{};
   std::array<double, control::kMaxTelemetryParameters> closed_loop_errors{};
   std::uint32_t control_flags = 0;
-  std::uint32_t supervisor_state = 0;
+  std::uint32_t supervisor_state = 0;  // supervisor::State (docs/supervisor.md)
+  std::uint32_t active_faults = 0;     // one bit per supervisor::FaultClass
   bool saturated = false;
   bool rate_limited = false;
 };

@@ -1,19 +1,48 @@
 #include "daemon/tick_pipeline.hpp"
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include "hal/sim/sim_truth.hpp"
 
 namespace cmracd::daemon {
 
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The supervisor's view of this loop: what the profile named (config.bindings:
+// e-stop, plant limits, watchdog) plus what the driver, the output chain and
+// the controllers say.
+supervisor::Bindings bind(const PipelineConfig& c, const hal::HalDriver& hal, const ControllerSlot& controller,
+                          const ControllerSlot* fallback) {
+  if (c.measured_input >= hal.input_count()) throw std::invalid_argument("measured input channel out of range");
+  supervisor::Bindings b = c.bindings;
+  b.period_s = c.period_s;
+  b.measured_input = c.measured_input;
+  const hal::LinearScaling& ys = hal.input_config(c.measured_input).scaling;
+  b.y_low = ys.eng_low();
+  b.y_high = ys.eng_high();
+  b.u_min = c.output.u_min;
+  b.u_max = c.output.u_max;
+  b.safe_output = c.safe_output;
+  b.law_refill_ticks = static_cast<int>(controller.refill_ticks());
+  b.has_fallback = fallback != nullptr;
+  return b;
+}
+}  // namespace
+
 TickPipeline::TickPipeline(const PipelineConfig& config, hal::HalDriver& hal, ControllerSlot& controller,
-                           SpscRing<TelemetryRecord>* log, const hal::sim::SimTruth* truth)
+                           ControllerSlot* fallback, SpscRing<TelemetryRecord>* log,
+                           SpscRing<supervisor::Event>* events, const hal::sim::SimTruth* truth)
     : config_(config),
       hal_(hal),
       controller_(controller),
+      fallback_(fallback),
       log_(log),
       truth_(truth),
+      supervisor_(config.supervisor, bind(config, hal, controller, fallback), events),
       prefilter_(config.prefilter),
       program_state_(control::initial_state(config.program)),
       summary_(config.summary) {
@@ -23,56 +52,103 @@ TickPipeline::TickPipeline(const PipelineConfig& config, hal::HalDriver& hal, Co
   if (config_.measured_input >= hal.input_count()) throw std::invalid_argument("measured input channel out of range");
   if (config_.actuator_output >= hal.output_count()) throw std::invalid_argument("actuator output channel out of range");
   output_state_.u_prev = config_.safe_output;
+  u_applied_prev_ = config_.safe_output;
 }
 
-void TickPipeline::tick(std::int64_t k) {
-  const double dt = config_.period_s;
-  const double t = static_cast<double>(k) * dt;
-  const hal::HalStatus status = hal_.read(t, dt);
-  const hal::InputReading& y_in = hal_.input(config_.measured_input);
-  const bool usable = status != hal::HalStatus::fault && status != hal::HalStatus::inactive &&
-                      y_in.status == hal::ChannelStatus::fresh && !y_in.out_of_range && std::isfinite(y_in.value);
+TickPipeline::Commanded TickPipeline::control(const supervisor::Plan& plan, const supervisor::InputVerdict& in,
+                                              double r) {
+  Commanded c;
+  ControllerSlot& law = plan.drive == supervisor::Drive::fallback ? *fallback_ : controller_;
+  if (plan.reseat) {
+    // Re-seated at the operating point: the applied value and the measured
+    // output (docs/supervisor.md, "Re-entry"); the rate limit goes on from there.
+    if (plan.reset)
+      law.reset(in.y, u_applied_prev_, r);
+    else
+      law.resume(in.y, u_applied_prev_, in.y);  // in equilibrium at y: y_m(t) = y(t), as the reference restarts there
+    output_state_.u_prev = u_applied_prev_;
+    supervisor_.reseated();
+  }
+  const control::ControlInput ci{r, in.y, u_applied_prev_, limited_prev_, plan.adapt};
+  c.u_command = law.step(ci);
+  c.conditioned = control::condition(config_.output, output_state_, c.u_command);
+  c.drove = plan.drive;
+  return c;
+}
 
+void TickPipeline::write(double t, double dt, double u) {
+  hal_.set_output(config_.actuator_output, u);
+  if (config_.watchdog_output) hal_.set_output(*config_.watchdog_output, supervisor_.watchdog_level());
+  const hal::HalStatus ws = hal_.write(t, dt);
+  if (supervisor_.check_write(ws, hal_.output(config_.actuator_output))) {
+    // Refused: the fault is latched and the safe value goes out again now,
+    // with the watchdog output no longer toggling (the relay's cue).
+    hal_.set_output(config_.actuator_output, config_.safe_output);
+    if (config_.watchdog_output) hal_.set_output(*config_.watchdog_output, supervisor_.watchdog_level());
+    (void)hal_.write(t, dt);  // its result is the next tick's concern: the fault stays latched
+  }
+  const hal::OutputRecord& out = hal_.output(config_.actuator_output);
+  // A refused write left the actuator where it was: the last confirmed value.
+  if (out.status != hal::ChannelStatus::fault) u_applied_prev_ = out.applied;
+}
+
+void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
+  const double t = static_cast<double>(k) * config_.period_s;
+  const double dt = static_cast<double>(missed + 1) * config_.period_s;
+  supervisor_.begin_tick(k, t, missed);
+
+  // read -> check inputs
+  const std::uint64_t failures_before = hal_.counters().transfer_failures;
+  const hal::HalStatus status = hal_.read(t, dt);
+  const bool transfer_failed = hal_.counters().transfer_failures != failures_before;
+  const supervisor::InputVerdict in = supervisor_.check_inputs(hal_, status, transfer_failed);
+
+  // reference
+  const supervisor::Plan plan = supervisor_.plan();
   const double speed = config_.speed_input ? hal_.input(*config_.speed_input).value : 0.0;
   const double setpoint = control::program_value(config_.program, program_state_, t, speed);
   if (!started_) {
-    // Bumpless start: prefilter and controller at the first measured state.
     prefilter_state_ = prefilter_.steady_state(setpoint);
-    controller_.reset(usable ? y_in.value : setpoint, output_state_.u_prev, setpoint);
     started_ = true;
+  } else if (plan.reseat && !plan.reset && in.usable) {
+    // Re-entry: the reference restarts from where the plant is and moves to
+    // the set-point through the prefilter, so that y_m starts at y too.
+    prefilter_state_ = prefilter_.steady_state(in.y);
   }
   const double r = prefilter_.step(prefilter_state_, setpoint);
 
-  double u = config_.safe_output;
-  control::ConditionedOutput conditioned{};
-  if (usable) {
-    const control::ControlInput in{r, y_in.value, output_state_.u_prev, limited_prev_, true};
-    const double u_cmd = controller_.step(in);
-    conditioned = control::condition(config_.output, output_state_, u_cmd);
-    u = conditioned.u;
-    record_.supervisor_state = kRunning;
-  } else {
-    // The measurement cannot be trusted: the safe value now, this tick.
-    ++fault_ticks_;
-    output_state_.u_prev = u;
-    conditioned.u = u;
-    record_.supervisor_state = kMeasurementFault;
-  }
-  limited_prev_ = conditioned.limited();
-  hal_.set_output(config_.actuator_output, u);
-  hal_.write(t, dt);
+  // control -> output chain -> supervise
+  Commanded c{kNaN, {}, supervisor::Drive::none};
+  if (plan.drive != supervisor::Drive::none && in.usable) c = control(plan, in, r);
+  supervisor_.check_control(controller_.telemetry(), c.u_command, c.conditioned, c.drove);
+  // A control fault raised just now may hand the actuator to the fallback in this very tick.
+  const supervisor::Plan after = supervisor_.plan();
+  if (after.drive == supervisor::Drive::fallback && c.drove != supervisor::Drive::fallback && in.usable)
+    c = control(after, in, r);
+  const bool drove = c.drove != supervisor::Drive::none;
+  const double u = supervisor_.output(drove ? c.conditioned.u : kNaN, u_applied_prev_, dt);
+  output_state_.u_prev = u;
+  limited_prev_ = !drove || c.conditioned.limited() || supervisor_.overriding_command() || u != c.conditioned.u;
 
+  // write
+  write(t, dt, u);
+
+  // telemetry
+  if (supervisor_.active_faults() != 0) ++fault_ticks_;
   record_.t_s = t;
   record_.r = r;
-  record_.y = y_in.value;
+  record_.y = in.y;
   record_.u = hal_.output(config_.actuator_output).applied;
-  record_.y_true = truth_ ? truth_->y_true : std::numeric_limits<double>::quiet_NaN();
+  record_.y_true = truth_ ? truth_->y_true : kNaN;
   fill_from_controller(record_, controller_.telemetry());
-  if (!usable) record_.e_c = std::numeric_limits<double>::quiet_NaN();
-  record_.saturated = conditioned.saturated;
-  record_.rate_limited = conditioned.rate_limited;
+  if (c.drove == supervisor::Drive::fallback) record_.u_command = c.u_command;
+  if (!in.usable) record_.e_c = kNaN;
+  record_.saturated = c.conditioned.saturated;
+  record_.rate_limited = c.conditioned.rate_limited;
+  record_.supervisor_state = static_cast<std::uint32_t>(supervisor_.state());
+  record_.active_faults = supervisor_.active_faults();
   const auto& tm = controller_.telemetry();
-  summary_.add(t, setpoint, y_in.value, record_.e_c, conditioned.limited(), tm.theta.data(), tm.n_theta);
+  summary_.add(t, setpoint, in.y, record_.e_c, c.conditioned.limited(), tm.theta.data(), tm.n_theta);
   summary_.add_actuation(t, record_.u);
   if (log_ && k % config_.log_decimation == 0) {
     if (config_.lossless_log)

@@ -1,9 +1,15 @@
 #pragma once
-// One tick, as data (DESIGN.md): HAL read -> conditioning -> reference ->
-// controller -> output chain -> fault handling -> HAL write -> telemetry.
-// Everything here is preallocated; tick() allocates nothing, locks nothing
-// shared, logs nothing (tests/daemon/tick_allocation_test.cpp). Telemetry
-// goes into a bounded SPSC ring that drops (and counts) when full.
+// One tick, as data (DESIGN.md), in named stages:
+//   read -> check inputs -> reference -> control -> output chain -> supervise
+//   -> write -> telemetry
+// The supervisor (daemon/supervisor/) takes part in four of them: it checks
+// the inputs after the read, decides who drives before the control stage,
+// checks the controller and decides the value to write after the output
+// chain, and checks the write. The controller is told the value the HAL
+// actually applied. Everything here is preallocated; tick() allocates
+// nothing, locks nothing shared, logs nothing
+// (tests/daemon/tick_allocation_test.cpp). Telemetry and supervisor events
+// leave through bounded SPSC rings that drop (and count) when full.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -14,6 +20,7 @@
 #include "daemon/controller_slot.hpp"
 #include "daemon/run_summary.hpp"
 #include "daemon/spsc_ring.hpp"
+#include "daemon/supervisor/supervisor.hpp"
 #include "daemon/telemetry_record.hpp"
 #include "hal/hal_driver.hpp"
 
@@ -28,46 +35,63 @@ struct PipelineConfig {
   std::size_t measured_input = 0;             // HAL input index of y
   std::size_t actuator_output = 0;            // HAL output index of u
   std::optional<std::size_t> speed_input;     // HAL input of the shaft speed (propeller law)
+  std::optional<std::size_t> watchdog_output; // HAL output of the hardware-watchdog toggle
   control::ReferenceProgramConfig program{};
   control::PrefilterConfig prefilter{};
   control::OutputChainConfig output{};
-  double safe_output = 0.0;  // engineering units; sent while the measurement is unusable
+  double safe_output = 0.0;  // engineering units: the actuator channel's safe value
   int log_decimation = 1;    // push every n-th tick into the log ring
   // Wait for room in the log ring instead of dropping. Only for the virtual
   // clock, where no deadline exists and a tuning run's log should be whole;
   // the real-time loop never waits (DESIGN.md).
   bool lossless_log = false;
   SummaryConfig summary{};
+  supervisor::SupervisorConfig supervisor{};
+  supervisor::Bindings bindings{};  // resolved against the driver (bench_factory.cpp)
 };
-
-// Supervisor states as logged (the full supervisor is a later issue).
-enum SupervisorState : std::uint32_t { kRunning = 0, kMeasurementFault = 1 };
 
 class TickPipeline {
  public:
-  // The HAL must be active. `truth` (sim only) is read for logging y_true and
-  // never reaches the controller. `log` may be null (no log).
-  TickPipeline(const PipelineConfig& config, hal::HalDriver& hal, ControllerSlot& controller,
-               SpscRing<TelemetryRecord>* log, const hal::sim::SimTruth* truth);
+  // The HAL must be active. `fallback` (may be null) is the controller the
+  // supervisor hands a control fault to. `truth` (sim only) is read for
+  // logging y_true and never reaches a controller. `log` and `events` may be null.
+  TickPipeline(const PipelineConfig& config, hal::HalDriver& hal, ControllerSlot& controller, ControllerSlot* fallback,
+               SpscRing<TelemetryRecord>* log, SpscRing<supervisor::Event>* events, const hal::sim::SimTruth* truth);
 
-  // Tick k at t = k * period.
-  void tick(std::int64_t k);
+  // Tick k at t = k * period; `missed`: deadlines the loop skipped just before
+  // it (the time since the last tick is (missed + 1) periods).
+  void tick(std::int64_t k, std::int64_t missed = 0);
 
   const RunSummary& summary() const { return summary_; }
   RunSummary& summary() { return summary_; }
+  // Ticks with any fault active.
   std::uint64_t fault_ticks() const { return fault_ticks_; }
   const TelemetryRecord& last_record() const { return record_; }
+  const supervisor::Supervisor& supervisor() const { return supervisor_; }
+  supervisor::Supervisor& supervisor() { return supervisor_; }
 
  private:
+  struct Commanded {
+    double u_command = 0.0;
+    control::ConditionedOutput conditioned{};
+    supervisor::Drive drove = supervisor::Drive::none;
+  };
+  // The control and output-chain stages with the controller the plan names.
+  Commanded control(const supervisor::Plan& plan, const supervisor::InputVerdict& in, double r);
+  void write(double t, double dt, double u);
+
   PipelineConfig config_;
   hal::HalDriver& hal_;
   ControllerSlot& controller_;
+  ControllerSlot* fallback_;
   SpscRing<TelemetryRecord>* log_;
   const hal::sim::SimTruth* truth_;
+  supervisor::Supervisor supervisor_;
   control::Prefilter prefilter_;
   control::Prefilter::State prefilter_state_{};
   control::ReferenceProgramState program_state_{};
   control::OutputChainState output_state_{};
+  double u_applied_prev_ = 0.0;  // the last value the driver confirmed it applied
   bool limited_prev_ = false;
   bool started_ = false;
   std::uint64_t fault_ticks_ = 0;

@@ -21,7 +21,7 @@ matplotlib.use("Agg")  # no display on a bench PC or in CI
 import matplotlib.pyplot as plt  # noqa: E402
 
 FIXED = {"t", "r", "ym", "y", "u", "y_true", "u_command", "e_c", "e_i", "adaptation_error",
-         "saturated", "rate_limited", "control_flags", "supervisor_state"}
+         "saturated", "rate_limited", "control_flags", "supervisor_state", "active_faults"}
 
 
 def read_log(path):

@@ -15,6 +15,10 @@ const char* to_string(FaultKind k) {
     case FaultKind::out_of_range: return "out_of_range";
     case FaultKind::write_error: return "write_error";
     case FaultKind::actuator_stuck: return "actuator_stuck";
+    case FaultKind::spike: return "spike";
+    case FaultKind::read_error: return "read_error";
+    case FaultKind::estop: return "estop";
+    case FaultKind::stall: return "stall";
   }
   return "?";
 }
@@ -27,7 +31,9 @@ FaultScript::FaultScript(const std::vector<FaultEvent>& events, double period_s,
     const std::string f = field + "[" + std::to_string(i) + "]";
     require_non_negative(f + ".start_s", e.start_s);
     if (!(e.duration_s > 0.0)) reject(f + ".duration_s", "must be > 0 (inf = until the end)", e.duration_s);
-    if (e.kind == FaultKind::out_of_range) require_finite(f + ".value", e.value);
+    if (e.kind == FaultKind::out_of_range || e.kind == FaultKind::spike) require_finite(f + ".value", e.value);
+    if (e.kind == FaultKind::stall && !(e.value > 0.0 && e.value <= 60.0))
+      reject(f + ".value", "a stall lasts (0, 60] seconds", e.value);
     if (e.kind == FaultKind::stuck && std::isinf(e.value))
       reject(f + ".value", "must be finite, or NaN to hold the sample at the fault's start", e.value);
     events_[i] = e;
@@ -47,6 +53,11 @@ ActiveFaults FaultScript::active(std::int64_t tick) const {
     a.mask |= fault_bit(e.kind);
     if (e.kind == FaultKind::stuck) a.stuck_value = e.value;
     if (e.kind == FaultKind::out_of_range) a.out_of_range_value = e.value;
+    if (e.kind == FaultKind::spike) a.spike_value += e.value;
+    if (e.kind == FaultKind::stall && tick == start_[i]) {
+      a.stall_s += e.value;
+      a.stall_starts = true;
+    }
   }
   return a;
 }

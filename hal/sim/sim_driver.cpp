@@ -1,7 +1,9 @@
 #include "hal/sim/sim_driver.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "hal/config_error.hpp"
 
@@ -17,15 +19,31 @@ const SimDriverConfig& validated(const SimDriverConfig& c) {
   require_integer_in("sim.max_catch_up_ticks", c.max_catch_up_ticks, 1, 1'000'000);
   c.measurement.validate("sim.measurement");
   c.command.validate("sim.command");
+  if (c.estop) c.estop->validate("sim.estop");
+  if (c.watchdog) c.watchdog->validate("sim.watchdog");
   if (c.actuator_transducer) c.actuator_transducer->validate("sim.actuator_transducer");
   if (c.sensor_transducer) c.sensor_transducer->validate("sim.sensor_transducer");
   return c;
 }
+
+// The channels in index order: the plant's, then the optional digital ones.
+std::vector<InputChannelConfig> inputs_of(const SimDriverConfig& c) {
+  std::vector<InputChannelConfig> v{c.measurement};
+  if (c.estop) v.push_back(*c.estop);
+  return v;
+}
+std::vector<OutputChannelConfig> outputs_of(const SimDriverConfig& c) {
+  std::vector<OutputChannelConfig> v{c.command};
+  if (c.watchdog) v.push_back(*c.watchdog);
+  return v;
+}
 }  // namespace
 
+InputChannelConfig SimDriver::digital_input(const std::string& name) { return {name, LinearScaling{}, 0.0}; }
+OutputChannelConfig SimDriver::digital_output(const std::string& name) { return {name, LinearScaling{}, 0.0}; }
+
 SimDriver::SimDriver(const SimDriverConfig& config)
-    : HalDriver(std::span<const InputChannelConfig>(&validated(config).measurement, 1),
-                std::span<const OutputChannelConfig>(&config.command, 1), "sim"),
+    : HalDriver(inputs_of(validated(config)), outputs_of(config), "sim"),
       period_s_(config.period_s),
       max_catch_up_(config.max_catch_up_ticks),
       plant_(config.plant, config.period_s, "sim.plant"),
@@ -38,7 +56,9 @@ SimDriver::SimDriver(const SimDriverConfig& config)
       delay_(config.input_delay_samples),
       plant_noise_(derive_seed(config.seed, 0)),
       white_(derive_seed(config.seed, 1)),
-      coloured_(derive_seed(config.seed, 2)) {
+      coloured_(derive_seed(config.seed, 2)),
+      has_estop_(config.estop.has_value()),
+      has_watchdog_(config.watchdog.has_value()) {
   params_ = plant_.nominal_parameters();
   schedule_.apply(0, params_);  // entries at t = 0 shape the initial equilibrium too
   actuator_state_ = actuator_.equilibrium(config.initial_input);
@@ -80,6 +100,7 @@ void SimDriver::sample() {
   } else {
     stuck_latched_ = false;
   }
+  if (f.has(FaultKind::spike)) s.raw += f.spike_value;
   if (f.has(FaultKind::out_of_range)) s.raw = f.out_of_range_value;
   if (f.has(FaultKind::nan)) s.raw = std::numeric_limits<double>::quiet_NaN();
   if (f.has(FaultKind::dropout)) s.state = SampleState::none;
@@ -121,7 +142,17 @@ bool SimDriver::acquire(double t_s, double, std::span<RawSample> samples) {
   }
   samples[kMeasurement] = have_new_sample_ ? pending_ : RawSample{pending_.raw, SampleState::none};
   have_new_sample_ = false;
-  return true;
+  const ActiveFaults f = faults_.active(tick_);
+  if (has_estop_) samples[kEstop] = RawSample{f.has(FaultKind::estop) ? 0.0 : 1.0, SampleState::fresh};
+  if (f.stall_starts && !stall_done_for_tick_) {
+    // The loop stalls here (a driver blocked in the kernel, a page fault
+    // storm): real time passes, the world catches up on the next read.
+    stall_done_for_tick_ = true;
+    truth_.stalled_s += f.stall_s;
+    std::this_thread::sleep_for(std::chrono::duration<double>(f.stall_s));
+  }
+  if (!f.stall_starts) stall_done_for_tick_ = false;
+  return !f.has(FaultKind::read_error);
 }
 
 bool SimDriver::emit(double, double, std::span<const double> raw, std::span<SampleState> result) {
@@ -130,6 +161,14 @@ bool SimDriver::emit(double, double, std::span<const double> raw, std::span<Samp
   } else {
     held_raw_ = raw[kCommand];
     result[kCommand] = SampleState::fresh;
+  }
+  if (has_watchdog_) {
+    if (raw[kWatchdog] != watchdog_level_) {
+      watchdog_level_ = raw[kWatchdog];
+      ++truth_.watchdog_toggles;
+      truth_.watchdog_last_toggle_tick = tick_;
+    }
+    result[kWatchdog] = SampleState::fresh;
   }
   return true;
 }

@@ -1,9 +1,15 @@
 #pragma once
 // The simulated bench behind the HalDriver interface: one actuator channel
-// (the command, index 0) and one measured channel (index 0), between them
+// (the command, output 0) and one measured channel (input 0), between them
 //   raw command -> actuator transducer -> actuator model -> input delay
 //     -> plant -> sensor transducer -> sensor model -> fault script -> raw sample
 // configured entirely by plain structs (config/ maps YAML onto them).
+//
+// Optional digital channels of the bench around the plant, for the
+// supervisor: an e-stop input (input 1; reads 1 released, 0 pressed, the
+// fault script's `estop` presses it) and a hardware-watchdog output (output
+// 1; its toggles are counted in truth(), as an external watchdog relay
+// would see them). Digital values travel as 0/1 on analog channels here.
 //
 // Time. The world lives in ticks of period_s since the first read(). Each
 // read(t) first advances the plant to the tick nearest t (so a late read
@@ -47,6 +53,8 @@ struct SimDriverConfig {
   // The HAL channels the loop sees.
   InputChannelConfig measurement{"y", LinearScaling{}, 0.0};
   OutputChannelConfig command{"u", LinearScaling{}, 0.0};
+  std::optional<InputChannelConfig> estop;      // e-stop input (digital, active-low)
+  std::optional<OutputChannelConfig> watchdog;  // hardware-watchdog output (digital)
   // The physics behind the channels: raw -> plant input, and plant output
   // -> raw. Default: the channels' own scalings (a perfectly calibrated
   // bench). Set them apart to simulate a calibration error.
@@ -60,6 +68,11 @@ class SimDriver final : public HalDriver {
  public:
   static constexpr std::size_t kMeasurement = 0;  // input index
   static constexpr std::size_t kCommand = 0;      // output index
+  static constexpr std::size_t kEstop = 1;        // input index, when configured
+  static constexpr std::size_t kWatchdog = 1;     // output index, when configured
+  // A digital channel's default: raw 0..1 = engineering 0..1.
+  static InputChannelConfig digital_input(const std::string& name);
+  static OutputChannelConfig digital_output(const std::string& name);
 
   explicit SimDriver(const SimDriverConfig& config);
 
@@ -100,6 +113,10 @@ class SimDriver final : public HalDriver {
   std::int64_t tick_ = 0;
   RawSample pending_{};
   bool have_new_sample_ = false;
+  bool has_estop_ = false;
+  bool has_watchdog_ = false;
+  double watchdog_level_ = 0.0;
+  bool stall_done_for_tick_ = false;
   bool stuck_latched_ = false;
   double stuck_hold_ = 0.0;
   SimTruth truth_{};

@@ -27,6 +27,10 @@ struct SimTruth {
   PlantParameters parameters{};  // in effect for the step from this tick on
   PlantTruth plant{};            // true model and state of the plant at this tick
   std::uint32_t active_faults = 0;     // fault_bit() mask
+  // The hardware-watchdog output as an external relay sees it.
+  std::uint64_t watchdog_toggles = 0;
+  std::int64_t watchdog_last_toggle_tick = -1;
+  double stalled_s = 0.0;              // total time the `stall` faults slept
   std::uint64_t catch_up_slips = 0;    // ticks the world skipped (read() came too late)
   std::uint64_t clock_regressions = 0; // reads with t earlier than the world's time
 };

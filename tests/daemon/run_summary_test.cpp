@@ -97,7 +97,7 @@ TEST(CsvLogWriter, WritesHeaderAndEveryRecordPushed) {
   std::getline(in, header);
   EXPECT_EQ(header,
             "t,r,ym,y,u,y_true,u_command,e_c,e_i,adaptation_error,theta,k,neg_a_p,b_p,e_theta,e_k,saturated,rate_limited,"
-            "control_flags,supervisor_state");
+            "control_flags,supervisor_state,active_faults");
   int rows = 0;
   while (std::getline(in, line)) {
     last = line;
@@ -127,12 +127,13 @@ TEST(CsvLogWriter, LineFormatIsPrintfs) {
     r.saturated = true;
     r.control_flags = 4294967295u;
     r.supervisor_state = 2;
+    r.active_faults = 4097;
     char got[2048];
     const int n = format_csv_line(cols, r, got, static_cast<int>(sizeof got));
     char want[2048];
     int m = std::snprintf(want, sizeof want, "%.6f", r.t_s);
     for (int i = 0; i < 12; ++i) m += std::snprintf(want + m, sizeof want - static_cast<std::size_t>(m), ",%.9g", v);
-    m += std::snprintf(want + m, sizeof want - static_cast<std::size_t>(m), ",1,0,4294967295,2\n");
+    m += std::snprintf(want + m, sizeof want - static_cast<std::size_t>(m), ",1,0,4294967295,2,4097\n");
     EXPECT_EQ(std::string(got, static_cast<std::size_t>(n)), std::string(want, static_cast<std::size_t>(m))) << v;
   }
 }

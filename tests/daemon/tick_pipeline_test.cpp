@@ -52,7 +52,7 @@ TEST(TickPipeline, PiTracksTheSimulatedHeater) {
   sim.actuator.min = 0.0;
   sim.actuator.max = 5.0;
   Bench b(sim);
-  TickPipeline p(heater_pipeline(), b.driver, *b.slot, nullptr, &b.driver.truth());
+  TickPipeline p(heater_pipeline(), b.driver, *b.slot, nullptr, nullptr, nullptr, &b.driver.truth());
   VirtualClock clock;
   // 1400 s: the square is at 30 degC from 1200 s on; 200 s later (about 7
   // plant time constants) the output has settled on the set-point.
@@ -71,24 +71,27 @@ TEST(TickPipeline, SensorFaultSendsSafeValueInTheSameTick) {
   Bench b(sim);
   auto cfg = heater_pipeline();
   cfg.safe_output = 0.0;
-  TickPipeline p(cfg, b.driver, *b.slot, nullptr, &b.driver.truth());
+  TickPipeline p(cfg, b.driver, *b.slot, nullptr, nullptr, nullptr, &b.driver.truth());
   const std::int64_t fault_tick = static_cast<std::int64_t>(200.0 / 0.25);
   for (std::int64_t k = 0; k < fault_tick; ++k) p.tick(k);
   EXPECT_GT(p.last_record().u, 0.5) << "heating before the fault";
   p.tick(fault_tick);  // the first tick that reads NaN
-  EXPECT_EQ(p.last_record().supervisor_state, kMeasurementFault);
+  // Self-clearing by default: TRIPPED, the safe value, the fault class in the log.
+  EXPECT_EQ(p.last_record().supervisor_state, static_cast<std::uint32_t>(supervisor::State::tripped));
+  EXPECT_EQ(p.last_record().active_faults, supervisor::bit(supervisor::FaultClass::measurement_lost));
   EXPECT_DOUBLE_EQ(p.last_record().u, 0.0);
   EXPECT_DOUBLE_EQ(b.driver.output(hal::sim::SimDriver::kCommand).applied, 0.0);
   for (std::int64_t k = fault_tick + 1; k < fault_tick + 40; ++k) p.tick(k);  // 10 s: fault over after 5 s
-  EXPECT_EQ(p.last_record().supervisor_state, kRunning);
-  EXPECT_EQ(p.fault_ticks(), 20u);  // 5 s at 0.25 s
+  EXPECT_EQ(p.last_record().supervisor_state, static_cast<std::uint32_t>(supervisor::State::running));
+  // 5 s at 0.25 s in fault, then the clear time less the tick that clears it.
+  EXPECT_EQ(p.fault_ticks(), 20u + static_cast<std::uint64_t>(p.supervisor().clear_ticks()) - 1u);
 }
 
 TEST(TickPipeline, AWholeRunAllocatesNothing) {
   Bench b(hal::sim::air_heater_bench());
   SpscRing<TelemetryRecord> ring(1 << 12);
   auto cfg = heater_pipeline();
-  TickPipeline p(cfg, b.driver, *b.slot, &ring, &b.driver.truth());
+  TickPipeline p(cfg, b.driver, *b.slot, nullptr, &ring, nullptr, &b.driver.truth());
   VirtualClock clock;
   const test::AllocationScope scope;
   run_loop(p, clock, 0.25, 20000, nullptr);  // the ring fills and drops: dropping must not allocate either
@@ -111,7 +114,7 @@ TEST(TickPipeline, LosslessLogWaitsForTheWriterInsteadOfDropping) {
   CsvLogWriter writer(path, CsvColumns{true, {"kp", "ki_per_s", "integral"}, {}, {}}, ring);
   auto cfg = heater_pipeline();
   cfg.lossless_log = true;
-  TickPipeline p(cfg, b.driver, *b.slot, &ring, &b.driver.truth());
+  TickPipeline p(cfg, b.driver, *b.slot, nullptr, &ring, nullptr, &b.driver.truth());
   writer.start();
   for (std::int64_t k = 0; k < 2000; ++k) p.tick(k);
   writer.stop();

@@ -94,3 +94,9 @@ add_test(NAME e2e.trial_plan_is_valid
 # so no privileges needed); every tick's wake-up latency is in the summary.
 add_test(NAME e2e.water_brake_sim_real_clock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/real_clock_run.sh
          $<TARGET_FILE:cmracd> ${brake} 0.3 300)
+
+# The fault matrix: one closed-loop run per supervisor detector, judged from the per-tick log.
+cmracd_add_test(e2e_fault_matrix_tests
+  SOURCES fault_matrix_test.cpp
+  LIBS cmracd_daemon_core)
+target_compile_definitions(e2e_fault_matrix_tests PRIVATE CMRACD_PROFILES_DIR="${PROJECT_SOURCE_DIR}/config/profiles")
