@@ -20,6 +20,7 @@ add_library(cmracd_daemon_core STATIC
   bench_factory.cpp
   profile_run.cpp
   realtime_setup.cpp
+  stop_signals.cpp
 )
 target_include_directories(cmracd_daemon_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cmracd_daemon_core PUBLIC cmracd_control cmracd_hal cmracd_config cmracd_supervisor Threads::Threads PRIVATE cmracd_warnings)

@@ -19,8 +19,9 @@ std::int64_t RealClock::sleep_until(std::int64_t deadline_ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(deadline_ns / 1000000000LL);
   ts.tv_nsec = static_cast<long>(deadline_ns % 1000000000LL);
-  // Absolute deadline: an interrupted sleep is simply resumed.
+  // Absolute deadline: an interrupted sleep is resumed, unless it was a stop.
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    if (interrupt_ && interrupt_->load()) break;
   }
   return now_ns();
 }

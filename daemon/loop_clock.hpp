@@ -4,6 +4,7 @@
 // CLOCK_MONOTONIC deadlines, so lateness in one tick does not shift the
 // next; the virtual clock returns at once and advances its own time, so the
 // same binary and the same code path run the bench and the simulation.
+#include <atomic>
 #include <cstdint>
 
 namespace cmracd::daemon {
@@ -20,8 +21,15 @@ class LoopClock {
 
 class RealClock final : public LoopClock {
  public:
+  // `interrupt`: a signal that interrupts the sleep while this flag is set
+  // ends the sleep at once (a stop request must not wait for the deadline,
+  // which may be 10 s away); otherwise an interrupted sleep is resumed.
+  explicit RealClock(const std::atomic<bool>* interrupt = nullptr) : interrupt_(interrupt) {}
   std::int64_t now_ns() override;
   std::int64_t sleep_until(std::int64_t deadline_ns) override;
+
+ private:
+  const std::atomic<bool>* interrupt_;
 };
 
 class VirtualClock final : public LoopClock {

@@ -10,14 +10,18 @@ LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, st
   LoopStats st;
   const auto wall_start = std::chrono::steady_clock::now();
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
-  const std::int64_t start_ns = clock.now_ns() + period_ns;  // first tick one period from now
+  std::int64_t start_ns = clock.now_ns() + period_ns;  // first tick one period from now
   double latency_sum = 0.0;
   std::int64_t k = 0;
   while (k < ticks) {
     if (stop && stop->load(std::memory_order_relaxed)) break;
     const std::int64_t deadline = start_ns + k * period_ns;
     const std::int64_t woke = clock.sleep_until(deadline);
-    const std::int64_t latency = woke - deadline;
+    if (stop && stop->load(std::memory_order_relaxed)) break;  // woken by the stop: no tick, the orderly stop now
+    // The loop's time begins when its first tick really ran: a late first
+    // wake-up (page faults of a cold start) moves the start, it misses no deadline.
+    if (k == 0 && woke > deadline + period_ns) start_ns = woke;
+    const std::int64_t latency = woke - (start_ns + k * period_ns);
     latency_sum += static_cast<double>(latency);
     if (latency > st.max_latency_ns) st.max_latency_ns = latency;
     if (histogram) histogram->add(latency);
@@ -33,6 +37,7 @@ LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, st
     ++st.ticks;
     ++k;
   }
+  st.next_tick = k;
   st.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   st.mean_latency_ns = st.ticks ? latency_sum / static_cast<double>(st.ticks) : 0.0;
   return st;

@@ -19,6 +19,7 @@ namespace cmracd::daemon {
 struct LoopStats {
   std::int64_t ticks = 0;             // ticks run
   std::int64_t skipped_ticks = 0;     // deadlines missed and skipped (not run)
+  std::int64_t next_tick = 0;         // the number the next tick would have had (the stop's)
   double wall_time_s = 0.0;
   std::int64_t max_latency_ns = 0;    // worst wake-up latency (real clock)
   double mean_latency_ns = 0.0;

@@ -1,9 +1,8 @@
 // cmracd: runs one profile's loop on the real or the virtual clock
-// (DESIGN.md "Command line", "Exit codes": 0 done, 2 bad configuration or
-// arguments, 1 runtime failure; faults during a run are states, not crashes).
-#include <atomic>
+// (DESIGN.md "Command line"; the exit codes in daemon/exit_code.hpp; faults
+// during a run are states, not crashes; signals end it the orderly way of
+// daemon/stop_signals.hpp).
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -11,16 +10,15 @@
 #include "config/config_error.hpp"
 #include "config/profile.hpp"
 #include "daemon/command_line.hpp"
+#include "daemon/exit_code.hpp"
 #include "daemon/profile_run.hpp"
+#include "daemon/stop_signals.hpp"
 
 #ifndef CMRACD_VERSION
 #define CMRACD_VERSION "unknown"
 #endif
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
 
 int run(const cmracd::daemon::CommandLine& cli) {
   using namespace cmracd;
@@ -37,31 +35,41 @@ int run(const cmracd::daemon::CommandLine& cli) {
     summary_out.open(cli.summary_file);
     if (!summary_out) {
       std::cerr << "cmracd: cannot write the summary to '" << cli.summary_file << "'\n";
-      return 1;
+      return daemon::kExitRuntime;
     }
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  daemon::StopSignals::install();
   daemon::ProfileRunOptions options;
   options.virtual_clock = cli.virtual_clock;
   options.duration_s = cli.duration_s;
   options.log_file = cli.log_file;
-  options.stop = &g_stop;
+  options.stop = &daemon::StopSignals::flag();
   // An ActivationError or RealtimeError reaches main's handler: its message, exit code 1.
   daemon::ProfileRunResult r = run.run(options);
+  const int signo = daemon::StopSignals::received();
+  r.supervisor.ended_by = r.stopped_by_signal && signo ? daemon::StopSignals::name(signo) : "duration";
+  r.supervisor.safe_state_confirmed = r.safe_state_confirmed;
   r.extra.supervisor = &r.supervisor;
+
+  daemon::RunOutcome outcome;
+  outcome.faults = r.supervisor.went_wrong();
+  outcome.safe_state_confirmed = r.safe_state_confirmed;
+  const bool by_signal = r.stopped_by_signal && signo;
+  outcome.data_lost = r.extra.dropped_records > 0 || (by_signal && daemon::StopSignals::is_output_failure(signo));
+  outcome.unexpected_signal = by_signal && !daemon::StopSignals::is_request(signo);
 
   std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
             << r.summary.to_text(r.extra);
   if (summary_out.is_open()) {
     summary_out << r.summary.to_json(r.extra);
-    if (!summary_out.flush()) {
+    summary_out.close();
+    if (!summary_out) {
       std::cerr << "cmracd: writing the summary to '" << cli.summary_file << "' failed\n";
-      return 1;
+      outcome.data_lost = true;
     }
   }
-  // A run that went through a fault never exits 0 (docs/supervisor.md, "Exit codes").
-  return r.supervisor.went_wrong() ? 3 : 0;
+  if (!std::cout.flush()) outcome.data_lost = true;
+  return daemon::exit_code(outcome);
 }
 
 }  // namespace
@@ -81,15 +89,15 @@ int main(int argc, char** argv) {
     return run(cli);
   } catch (const daemon::UsageError& e) {
     std::cerr << "cmracd: " << e.what() << "\n" << daemon::usage_text();
-    return 2;
+    return daemon::kExitConfig;
   } catch (const config::ConfigError& e) {
     std::cerr << "cmracd: configuration error: " << e.what() << "\n";
-    return 2;
+    return daemon::kExitConfig;
   } catch (const std::invalid_argument& e) {
     std::cerr << "cmracd: configuration error: " << e.what() << "\n";
-    return 2;
+    return daemon::kExitConfig;
   } catch (const std::exception& e) {
     std::cerr << "cmracd: " << e.what() << "\n";
-    return 1;
+    return daemon::kExitRuntime;
   }
 }

@@ -7,12 +7,14 @@
 #include "daemon/loop_clock.hpp"
 #include "daemon/realtime_setup.hpp"
 #include "daemon/spsc_ring.hpp"
+#include "daemon/stop_signals.hpp"
 #include "daemon/tick_pipeline.hpp"
 
 namespace cmracd::daemon {
 
 namespace {
 constexpr std::size_t kEventRingCapacity = 4096;
+constexpr double kStopLogWaitS = 0.5;  // room for the stop's row in a full log ring
 }
 
 ProfileRun::ProfileRun(const config::Profile& profile)
@@ -44,13 +46,17 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   // Supervisor events: drained into the summary after the run (a full ring drops and counts).
   SpscRing<supervisor::Event> events(kEventRingCapacity);
   TickPipeline pipeline(run_config, *bench_.driver, *controller_, fallback_.get(), ring.get(), &events, bench_.truth);
+  // The writer thread blocks the stop signals (it inherits the mask): they
+  // reach the loop thread, whose sleep they interrupt (stop_signals.hpp).
+  StopSignals::block();
   if (writer) writer->start();
+  StopSignals::unblock();
 
   const std::int64_t ticks = options.duration_s
                                  ? static_cast<std::int64_t>(std::llround(*options.duration_s / profile_.period_s))
                                  : std::numeric_limits<std::int64_t>::max();
   VirtualClock virtual_clock;
-  RealClock real_clock;
+  RealClock real_clock(options.stop);
   LoopClock& clock = options.virtual_clock ? static_cast<LoopClock&>(virtual_clock) : real_clock;
   ProfileRunResult result;
   RealtimeSession realtime;  // held until the loop has ended
@@ -65,10 +71,16 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
     }
   }
   result.stats = run_loop(pipeline, clock, profile_.period_s, ticks, options.stop, result.latency.get());
-  bench_.driver->deactivate();
+  // The orderly stop, however the loop ended: the safe value written and
+  // logged, the driver's confirmation of it, then the log flushed and closed.
+  result.stopped_by_signal = options.stop && options.stop->load();
+  result.stop_write = pipeline.stop(result.stats.next_tick, kStopLogWaitS);
+  result.safe_state_confirmed = bench_.driver->deactivate();
   if (writer) writer->stop();
+  bench_.driver->describe_counters(result.hal_counters);
 
-  const double simulated_s = static_cast<double>(result.stats.ticks) * profile_.period_s;
+  // The loop's time: the ticks run and the deadlines it skipped.
+  const double simulated_s = static_cast<double>(result.stats.next_tick) * profile_.period_s;
   pipeline.summary().finish(simulated_s);
   result.summary = pipeline.summary();
   result.extra.dropped_records = ring ? ring->dropped() : 0;

@@ -25,6 +25,8 @@ struct ProfileRunOptions {
   bool virtual_clock = true;
   std::optional<double> duration_s;     // none: until *stop
   std::string log_file;                 // empty: no log
+  // Raised (by a signal handler) to end the run: the loop's sleep is
+  // interrupted and the orderly stop follows at once.
   const std::atomic<bool>* stop = nullptr;
 };
 
@@ -33,6 +35,10 @@ struct ProfileRunResult {
   RunSummary summary;
   RunSummary::Extra extra;  // on the real clock extra.latency points at `latency` below
   std::uint64_t fault_ticks = 0;
+  bool stopped_by_signal = false;       // options.stop was raised before the duration ended
+  hal::HalStatus stop_write = hal::HalStatus::ok;  // the orderly stop's write of the safe value
+  bool safe_state_confirmed = false;    // the driver confirmed the safe values at deactivate()
+  hal::CounterList hal_counters;        // the driver's counters by name, at the end
   // Final state, faults per class, events. extra.supervisor is left null:
   // point it here (after any move of the result) to have it in the summary.
   supervisor::FaultReport supervisor;

@@ -1,5 +1,6 @@
 #include "daemon/tick_pipeline.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -53,6 +54,7 @@ TickPipeline::TickPipeline(const PipelineConfig& config, hal::HalDriver& hal, Co
   if (config_.actuator_output >= hal.output_count()) throw std::invalid_argument("actuator output channel out of range");
   output_state_.u_prev = config_.safe_output;
   u_applied_prev_ = config_.safe_output;
+  record_.r = record_.y = kNaN;  // a stop before the first tick logs no made-up measurement
 }
 
 TickPipeline::Commanded TickPipeline::control(const supervisor::Plan& plan, const supervisor::InputVerdict& in,
@@ -135,18 +137,7 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
 
   // telemetry
   if (supervisor_.active_faults() != 0) ++fault_ticks_;
-  record_.t_s = t;
-  record_.r = r;
-  record_.y = in.y;
-  record_.u = hal_.output(config_.actuator_output).applied;
-  record_.y_true = truth_ ? truth_->y_true : kNaN;
-  fill_from_controller(record_, controller_.telemetry());
-  if (c.drove == supervisor::Drive::fallback) record_.u_command = c.u_command;
-  if (!in.usable) record_.e_c = kNaN;
-  record_.saturated = c.conditioned.saturated;
-  record_.rate_limited = c.conditioned.rate_limited;
-  record_.supervisor_state = static_cast<std::uint32_t>(supervisor_.state());
-  record_.active_faults = supervisor_.active_faults();
+  record(t, r, in.y, c, in.usable);
   const auto& tm = controller_.telemetry();
   summary_.add(t, setpoint, in.y, record_.e_c, c.conditioned.limited(), tm.theta.data(), tm.n_theta);
   summary_.add_actuation(t, record_.u);
@@ -155,6 +146,38 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
       while (log_->full()) std::this_thread::yield();
     log_->try_push(record_);
   }
+}
+
+void TickPipeline::record(double t, double r, double y, const Commanded& c, bool usable) {
+  record_.t_s = t;
+  record_.r = r;
+  record_.y = y;
+  record_.u = hal_.output(config_.actuator_output).applied;
+  record_.y_true = truth_ ? truth_->y_true : kNaN;
+  fill_from_controller(record_, controller_.telemetry());
+  if (c.drove == supervisor::Drive::fallback) record_.u_command = c.u_command;
+  if (!usable) record_.e_c = kNaN;
+  record_.saturated = c.conditioned.saturated;
+  record_.rate_limited = c.conditioned.rate_limited;
+  record_.supervisor_state = static_cast<std::uint32_t>(supervisor_.state());
+  record_.active_faults = supervisor_.active_faults();
+}
+
+hal::HalStatus TickPipeline::stop(std::int64_t k, double log_wait_s) {
+  const double t = static_cast<double>(k) * config_.period_s;
+  (void)supervisor_.command(supervisor::Command::disarm);  // refused in FAULT, which is as safe
+  hal_.set_output(config_.actuator_output, config_.safe_output);
+  if (config_.watchdog_output) hal_.set_output(*config_.watchdog_output, supervisor_.watchdog_level());
+  const hal::HalStatus ws = hal_.write(t, config_.period_s);
+  // The last row: what the loop left the actuator at, with y as last read.
+  record(t, record_.r, record_.y, Commanded{kNaN, {}, supervisor::Drive::none}, false);
+  record_.e_c = kNaN;
+  if (log_) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(log_wait_s);
+    while (log_->full() && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
+    (void)log_->try_push(record_);  // a full ring counts the drop: the summary reports it
+  }
+  return ws;
 }
 
 }  // namespace cmracd::daemon

@@ -61,6 +61,11 @@ class TickPipeline {
   // Tick k at t = k * period; `missed`: deadlines the loop skipped just before
   // it (the time since the last tick is (missed + 1) periods).
   void tick(std::int64_t k, std::int64_t missed = 0);
+  // The orderly stop at tick number k (after the loop): disarm, write the
+  // safe value, and log that row (waiting up to `log_wait_s` for room in the
+  // ring: the loop is over, no deadline is left to protect). Returns the
+  // write's status; the driver's deactivate() confirms delivery after it.
+  hal::HalStatus stop(std::int64_t k, double log_wait_s);
 
   const RunSummary& summary() const { return summary_; }
   RunSummary& summary() { return summary_; }
@@ -79,6 +84,7 @@ class TickPipeline {
   // The control and output-chain stages with the controller the plan names.
   Commanded control(const supervisor::Plan& plan, const supervisor::InputVerdict& in, double r);
   void write(double t, double dt, double u);
+  void record(double t, double r, double y, const Commanded& c, bool usable);
 
   PipelineConfig config_;
   hal::HalDriver& hal_;

@@ -64,7 +64,9 @@ std::string event_text(const Event& e) {
 }  // namespace
 
 std::string FaultReport::to_json() const {
-  std::string j = std::string("{\"final_state\": \"") + to_string(final_state) + "\", \"faults_raised\": " +
+  std::string j = std::string("{\"ended_by\": \"") + ended_by + "\", \"safe_state_confirmed\": " +
+                  (safe_state_confirmed ? "true" : "false") + ", \"final_state\": \"" + to_string(final_state) +
+                  "\", \"faults_raised\": " +
                   std::to_string(tally.total_raised()) + ", \"latched_faults\": " + std::to_string(tally.latched_raised) +
                   ", \"missed_deadlines\": " + std::to_string(missed_deadlines) + ", \"active_at_end\": [";
   bool first = true;
@@ -90,7 +92,9 @@ std::string FaultReport::to_json() const {
 }
 
 std::string FaultReport::to_text() const {
-  std::string t = std::string("supervisor: ended in ") + to_string(final_state) + ", " +
+  std::string t = std::string("ended by ") + ended_by + "; safe state " +
+                  (safe_state_confirmed ? "confirmed by the driver" : "NOT CONFIRMED by the driver") + "\n" +
+                  "supervisor: ended in " + to_string(final_state) + ", " +
                   std::to_string(tally.total_raised()) + " faults raised (" + std::to_string(tally.latched_raised) +
                   " latched), active at the end: " + faults_list(active_at_end) + "; missed deadlines " +
                   std::to_string(missed_deadlines) + "\n";

@@ -18,6 +18,9 @@ struct FaultReport {
   std::vector<Event> events;
   std::uint64_t events_dropped = 0;  // the event ring was full
   std::int64_t missed_deadlines = 0;
+  // How the run ended: "duration" (it ran its time) or the signal's name.
+  std::string ended_by = "duration";
+  bool safe_state_confirmed = false;  // the driver confirmed the safe value at the stop
 
   // A run with any fault raised, or ending in FAULT, went wrong (exit code 3).
   bool went_wrong() const { return tally.total_raised() > 0 || final_state == State::fault; }

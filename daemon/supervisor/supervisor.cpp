@@ -196,7 +196,10 @@ InputVerdict Supervisor::check_inputs(const hal::HalDriver& hal, hal::HalStatus 
   v.fresh = in.status == hal::ChannelStatus::fresh && std::isfinite(in.value);
   const bool stale = in.status == hal::ChannelStatus::stale && std::isfinite(in.value);
   const bool lost = !v.fresh && !stale;
-  const bool read_failed = transfer_failed || read_status == hal::HalStatus::inactive;
+  // The transfer failed, the driver is not active, or its link is bus-off or down (CAN).
+  const hal::LinkState link = hal.link_state();
+  const bool read_failed = transfer_failed || read_status == hal::HalStatus::inactive ||
+                           link == hal::LinkState::bus_off || link == hal::LinkState::down;
   condition(FaultClass::hal_read, config_.hal_read.response.enabled && read_failed, static_cast<double>(read_status));
   condition(FaultClass::measurement_lost, config_.measurement_lost.response.enabled && lost, in.age_s);
   const bool outside = !lost && (in.value < y_min_ok_ || in.value > y_max_ok_);

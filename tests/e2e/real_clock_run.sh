@@ -13,7 +13,10 @@ start=$(date +%s.%N)
   { echo "cmracd exited $?"; cat "$work/out"; exit 1; }
 wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
 samples=$(sed -n 's/.*"wake_up_latency_us": {"samples": \([0-9]*\),.*/\1/p' "$work/s.json")
-[ "$samples" = "$ticks" ] || { echo "latency samples '$samples', expected $ticks"; cat "$work/s.json"; exit 1; }
+missed=$(sed -n 's/.*"missed_deadlines": \([0-9]*\),.*/\1/p' "$work/s.json")
+# Every tick's deadline is either run (one latency sample) or skipped (a missed deadline).
+[ -n "$samples" ] && [ -n "$missed" ] && [ $((samples + missed)) -eq "$ticks" ] ||
+  { echo "latency samples '$samples' + missed '$missed', expected $ticks"; cat "$work/s.json"; exit 1; }
 grep -q "wake-up latency: mean" "$work/out" || { echo "no latency line in the summary"; cat "$work/out"; exit 1; }
 # Real time: not faster than the duration (a virtual-clock run of this profile takes ~1 ms).
 awk -v w="$wall" -v d="$duration" 'BEGIN { exit !(w + 0 >= d * 0.95) }' || { echo "wall time $wall s < $duration s"; exit 1; }

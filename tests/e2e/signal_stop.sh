@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Every catchable terminating signal ends a real-clock run the same orderly
+# way (daemon/stop_signals.hpp): within one period + 100 ms of the signal,
+# the last logged row at the safe value, every row with every field, the
+# JSON summary written and naming the signal, the documented exit code
+# (0 for TERM/INT, 4 for PIPE/XFSZ, 5 for the others).
+#   signal_stop.sh CMRACD PROFILE PERIOD_S SAFE_VALUE WAIT_S [--set ...]
+set -euo pipefail
+cmracd=$1 profile=$2 period=$3 safe=$4 wait_s=$5
+shift 5
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+for sig in TERM INT HUP QUIT USR1 USR2 PIPE ALRM XFSZ; do
+  case $sig in TERM | INT) want=0 ;; PIPE | XFSZ) want=4 ;; *) want=5 ;; esac
+  log=$work/$sig.csv summary=$work/$sig.json
+  "$cmracd" --config "$profile" --clock real --duration 1000 --log "$log" --summary "$summary" \
+    --set loop.period_s="$period" "$@" >"$work/$sig.out" 2>&1 &
+  pid=$!
+  sleep "$wait_s"
+  sent=$(date +%s.%N)
+  kill -s "$sig" "$pid"
+  set +e
+  wait "$pid"
+  got=$?
+  set -e
+  took=$(awk -v a="$sent" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
+  problems=""
+  [ "$got" -eq "$want" ] || problems+=" exit $got (want $want);"
+  awk -v t="$took" -v p="$period" 'BEGIN { exit !(t <= p + 0.1) }' || problems+=" took $took s;"
+  # The log is whole: every row has the header's field count; the last row is at the safe value.
+  fields=$(head -1 "$log" | awk -F, '{ print NF }')
+  bad=$(awk -F, -v n="$fields" 'NF != n' "$log" | wc -l)
+  [ "$bad" -eq 0 ] || problems+=" $bad rows without every field;"
+  ucol=$(head -1 "$log" | tr ',' '\n' | grep -nx u | cut -d: -f1)
+  last_u=$(tail -1 "$log" | cut -d, -f"$ucol")
+  awk -v u="$last_u" -v s="$safe" 'BEGIN { exit !(u + 0 == s + 0) }' || problems+=" last u $last_u (safe $safe);"
+  grep -q "\"ended_by\": \"SIG$sig\"" "$summary" || problems+=" the summary does not name SIG$sig;"
+  if [ -n "$problems" ]; then
+    echo "SIG$sig:$problems"
+    cat "$work/$sig.out"
+    fail=1
+  else
+    echo "ok: SIG$sig exit $got in $took s, $(($(wc -l <"$log") - 1)) rows, last u $last_u"
+  fi
+done
+exit $fail
