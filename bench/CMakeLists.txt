@@ -17,3 +17,8 @@ add_executable(simulated_hour_bench simulated_hour_bench.cpp)
 target_include_directories(simulated_hour_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(simulated_hour_bench PRIVATE CMRACD_PROFILES_DIR="${PROJECT_SOURCE_DIR}/config/profiles")
 target_link_libraries(simulated_hour_bench PRIVATE cmracd_daemon_core benchmark::benchmark benchmark::benchmark_main cmracd_warnings)
+
+# The supervisor's stages per tick (docs/performance.md; goal <= 50 ns).
+add_executable(supervisor_bench supervisor_bench.cpp)
+target_include_directories(supervisor_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(supervisor_bench PRIVATE cmracd_supervisor benchmark::benchmark benchmark::benchmark_main cmracd_warnings)

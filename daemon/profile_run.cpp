@@ -74,6 +74,7 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   // The orderly stop, however the loop ended: the safe value written and
   // logged, the driver's confirmation of it, then the log flushed and closed.
   result.stopped_by_signal = options.stop && options.stop->load();
+  result.supervisor.final_state = pipeline.supervisor().state();  // what the run ended in, before the stop disarms
   result.stop_write = pipeline.stop(result.stats.next_tick, kStopLogWaitS);
   result.safe_state_confirmed = bench_.driver->deactivate();
   if (writer) writer->stop();
@@ -90,7 +91,6 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   result.extra.latency = result.latency.get();
   result.extra.overruns = result.stats.overruns;
   const supervisor::Supervisor& sup = pipeline.supervisor();
-  result.supervisor.final_state = sup.state();
   result.supervisor.tally = sup.tally();
   result.supervisor.active_at_end = sup.active_faults();
   result.supervisor.missed_deadlines = result.stats.skipped_ticks;

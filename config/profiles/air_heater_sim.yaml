@@ -61,6 +61,14 @@ output:
   max: 5
   rate_limit_per_s: 1
 
+# The supervisor (docs/supervisor.md): the defaults, with the tracking band
+# and the latch-up error narrowed to the 30-40 degC working range (fractions
+# of the thermocouple's 200 degC span: 5 degC and 2 degC).
+supervisor:
+  arm: auto
+  control_tracking: {band_fraction: 0.025}
+  control_latch: {min_error_fraction: 0.01}
+
 log:
   decimation: 1
 

@@ -16,6 +16,8 @@ hal:
   sim:
     preset: water_brake_arx   # the seed's ARX model at 1 ms; sensor white 0.02 V = 10 Nm (0.2 % FS)
     seed: 1
+    estop: {}      # e-stop input "estop" (1 released, 0 pressed; the fault `estop` presses it)
+    watchdog: {}   # hardware-watchdog output "watchdog" (its toggles are counted by the sim)
 
 reference:
   program:
@@ -58,6 +60,13 @@ controller:
 output:
   min: 0
   max: 10
+
+# The supervisor (docs/supervisor.md): its defaults, plus the bench's e-stop
+# input and hardware-watchdog output (the sim's digital channels, above).
+supervisor:
+  arm: auto
+  estop: {channel: estop}
+  watchdog: {channel: watchdog}
 
 log:
   decimation: 10

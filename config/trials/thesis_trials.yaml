@@ -60,7 +60,7 @@ benches:
         label: CMRAC-RIV
         form: robust
         set:
-          controller.identifier: {kind: riv, theta0: [0.9, 0.1, 0], p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]},
+          controller.identifier: {kind: riv, theta0: [0.9, 0.1, 0], p0: {diagonal: [1.0e+6, 1.0e+6, 1.0e+6]},
                                   bootstrap_ls_updates: 20, instruments: external}
         dead_zone: {controller.robust.dead_zone: {absolute: 0.001}}
       - id: cmrac_sl

@@ -8,28 +8,36 @@
 
 namespace cmracd::daemon::supervisor {
 
-// The actuator held at a rail while a significant error does not shrink:
-// what a wrong model frozen by the saturation looks like (issue 8: the
-// brake's valve latched at 10 V at full load). Every `ticks` ticks at the
-// rail the error must have shrunk by `shrink` of its value at the start of
-// that stretch, or the loop is latched.
+// The actuator held at a rail while a significant error neither shrinks nor
+// is being worked off: what a wrong model frozen by the saturation looks like
+// (issue 8: the brake's valve latched at 10 V at full load, the torque above
+// the model and still rising). Every `ticks` ticks at the rail, the error
+// e = y - y_m must have shrunk by `shrink` of its value at the start of that
+// stretch, or y must have moved towards y_m by that much (a saturated but
+// right-way actuator slewing after a step, whose model is faster than the
+// plant: the error plateaus while y climbs), or the loop is latched.
 class LatchDetector {
  public:
   LatchDetector() = default;
   LatchDetector(std::int64_t ticks, double min_error, double shrink)
       : need_(ticks < 1 ? 1 : ticks), min_error_(min_error), shrink_(shrink) {}
 
-  bool update(bool at_rail, double error) {
+  bool update(bool at_rail, double error, double y) {
     const double e = std::abs(error);
-    if (!at_rail || !std::isfinite(e) || e <= min_error_) {
+    if (!at_rail || !std::isfinite(e) || !std::isfinite(y) || e <= min_error_) {
       run_ = 0;
       return false;
     }
-    if (run_ == 0) e_start_ = e;
+    if (run_ == 0) {
+      e_start_ = error;
+      y_start_ = y;
+    }
     if (++run_ < need_) return false;
-    const bool latched = e > (1.0 - shrink_) * e_start_;
-    run_ = 0;  // shrinking: judge the next stretch from here
-    return latched;
+    const double shrunk = std::abs(e_start_) - e;
+    const double towards = (e_start_ > 0.0 ? y_start_ - y : y - y_start_);  // y - y_m < 0: y must rise
+    const double needed = shrink_ * std::abs(e_start_);
+    run_ = 0;  // judge the next stretch from here
+    return shrunk < needed && towards < needed;
   }
   void reset() { run_ = 0; }
 
@@ -37,7 +45,7 @@ class LatchDetector {
   std::int64_t need_ = 200;
   double min_error_ = 0.0, shrink_ = 0.1;
   std::int64_t run_ = 0;
-  double e_start_ = 0.0;
+  double e_start_ = 0.0, y_start_ = 0.0;
 };
 
 // Missed deadlines: N in a row, or M within the last W ticks (an exact

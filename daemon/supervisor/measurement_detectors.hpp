@@ -44,11 +44,14 @@ class StuckDetector {
       : window_(std::max<std::int64_t>(window_ticks, 2)), min_std_(min_std), min_move_(min_actuator_move) {}
 
   bool update(double y, bool fresh, double u_applied) {
-    if (fresh && std::isfinite(y)) {  // Welford's running variance
+    if (fresh && std::isfinite(y)) {
+      // Sums of y - y(first) (no division per tick; the shift keeps them
+      // small, so the variance does not cancel at a 2000 Nm operating point).
+      if (n_ == 0) y0_ = y;
+      const double d = y - y0_;
       ++n_;
-      const double d = y - mean_;
-      mean_ += d / static_cast<double>(n_);
-      m2_ += d * (y - mean_);
+      sum_ += d;
+      sum_sq_ += d * d;
     }
     if (std::isfinite(u_applied)) {
       u_lo_ = std::min(u_lo_, u_applied);
@@ -57,8 +60,9 @@ class StuckDetector {
     if (++ticks_ >= window_) {
       // At least half the window must have been fresh samples to judge.
       const bool judged = 2 * n_ >= window_;
-      const double sd = n_ > 1 ? std::sqrt(m2_ / static_cast<double>(n_ - 1)) : 0.0;
-      stuck_ = judged && sd < min_std_ && u_hi_ - u_lo_ > min_move_;
+      const double n = static_cast<double>(n_);
+      const double var = n_ > 1 ? std::max(0.0, (sum_sq_ - sum_ * sum_ / n) / (n - 1.0)) : 0.0;
+      stuck_ = judged && std::sqrt(var) < min_std_ && u_hi_ - u_lo_ > min_move_;
       restart();
     }
     return stuck_;
@@ -71,7 +75,7 @@ class StuckDetector {
  private:
   void restart() {
     ticks_ = n_ = 0;
-    mean_ = m2_ = 0.0;
+    sum_ = sum_sq_ = 0.0;
     u_lo_ = std::numeric_limits<double>::infinity();
     u_hi_ = -std::numeric_limits<double>::infinity();
   }
@@ -79,7 +83,7 @@ class StuckDetector {
   std::int64_t window_ = 2000;
   double min_std_ = 0.0, min_move_ = 0.0;
   std::int64_t ticks_ = 0, n_ = 0;
-  double mean_ = 0.0, m2_ = 0.0;
+  double y0_ = 0.0, sum_ = 0.0, sum_sq_ = 0.0;
   double u_lo_ = std::numeric_limits<double>::infinity(), u_hi_ = -std::numeric_limits<double>::infinity();
   bool stuck_ = false;
 };

@@ -278,7 +278,7 @@ void Supervisor::check_control(const control::ControlTelemetry& tm, double u_com
   const bool off_band = primary && std::isfinite(tm.e_c) && std::abs(tm.e_c) > tracking_band_;
   condition(FaultClass::control_tracking, config_.control_tracking.response.enabled && tracking_p_.update(off_band),
             tm.e_c);
-  const bool latched = primary && !blending_ && latch_.update(cond.saturated, tm.e_c);
+  const bool latched = primary && !blending_ && latch_.update(cond.saturated, tm.e_c, tm.e_c + tm.ym);
   condition(FaultClass::control_latch, config_.control_latch.response.enabled && latched, tm.e_c);
   settle_state();
 }
@@ -403,18 +403,22 @@ void Supervisor::raise(FaultClass c, double value) {
     ++tally_.latched_raised;
   }
   reaction_of_[i] = r.reaction;
+  update_reaction();
   det_[i].clear_run = 0;
   emit(EventKind::fault_raised, c, value);
 }
 
 void Supervisor::clear(FaultClass c) {
   active_ &= ~bit(c);
+  update_reaction();
   det_[static_cast<std::size_t>(c)].clear_run = 0;
   emit(EventKind::fault_cleared, c, 0.0);
 }
 
-Reaction Supervisor::reaction() const {
-  Reaction worst = Reaction::fallback;
+Reaction Supervisor::reaction() const { return reaction_; }
+
+void Supervisor::update_reaction() {
+  Reaction worst = Reaction::safe;
   bool any = false;
   for (int i = 0; i < kFaultClassCount; ++i) {
     if (!(active_ & (1u << i))) continue;
@@ -422,7 +426,7 @@ Reaction Supervisor::reaction() const {
     if (!any || severity(r) > severity(worst)) worst = r;
     any = true;
   }
-  return any ? worst : Reaction::safe;
+  reaction_ = worst;
 }
 
 void Supervisor::settle_state() {

@@ -109,7 +109,8 @@ class Supervisor {
   void settle_state();       // the state the active faults call for
   void enter(State s);
   void reenter();            // back to a controller: re-seat, refill, blend
-  Reaction reaction() const; // the worst reaction among the active faults
+  Reaction reaction() const;  // the worst reaction among the active faults (cached)
+  void update_reaction();
   void emit(EventKind kind, FaultClass c = FaultClass::measurement_lost, double value = 0.0);
   std::int64_t ticks_of(double s, std::int64_t default_ticks) const;
 
@@ -136,6 +137,7 @@ class Supervisor {
   State state_ = State::init;
   std::uint32_t active_ = 0, latched_ = 0;
   std::array<Reaction, kFaultClassCount> reaction_of_{};
+  Reaction reaction_ = Reaction::safe;
   FaultTally tally_{};
   std::int64_t k_ = 0;
   double t_s_ = 0.0;

@@ -68,7 +68,7 @@ struct ControlTrackingSettings {
 
 struct ControlLatchSettings {
   double min_error_fraction = 0.05;  // only an error larger than this x span can be a latch-up
-  double shrink_fraction = 0.1;      // the error must shrink by this fraction per persistence, or it is latched
+  double shrink_fraction = 0.1;      // per persistence the error must shrink, or y move towards y_m, by this fraction of it
   Response response{true, kUnset, true, Reaction::ramp};  // NaN: 200 ticks
 };
 

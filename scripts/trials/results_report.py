@@ -62,11 +62,22 @@ def pick_pi(results, bench, ref, reference_activity):
     return best, activity
 
 
+def supervisor_cell(r):
+    """The supervisor's verdict on the run: its first fault and the state it ended in."""
+    sup = r["summary"]["supervisor"]
+    raised = [(v["first_t_s"], k) for k, v in sup["classes"].items() if v["raised"] > 0]
+    off = " (control detectors off)" if r["run"].form == "seed" else ""
+    if not raised:
+        return "no fault" + off
+    t, cls = min(raised)
+    return f"**{cls} at {t:g} s**, {sup['final_state']}{off}"
+
+
 def row(r, label, units):
     s, m = r["summary"], r["log_metrics"]
     cells = [label, r["run"].form, "yes" if r["run"].dead_zone else "no", fmt(s["rms_error"]), fmt(m.get("rms_true")),
              fmt(s["max_abs_error"]), fmt(s["iae"]), fmt(100 * s["saturated_fraction"], 2), fmt(s["u_step_rms"]),
-             fmt(max_abs_theta(s))]
+             fmt(max_abs_theta(s)), supervisor_cell(r)]
     if r["run"].late_from_s is not None:
         cells.insert(5, fmt(m.get("rms_late")))
     return "| " + " | ".join(cells) + " |"
@@ -74,7 +85,8 @@ def row(r, label, units):
 
 def header(units, late_from_s):
     cols = ["controller", "form", "dead zone", f"RMS e_c [{units}]", f"RMS y_true − y_m [{units}]",
-            f"max \\|e_c\\| [{units}]", f"IAE [{units}·s]", "saturated [% ticks]", "RMS Δu per tick", "max \\|θ\\|"]
+            f"max \\|e_c\\| [{units}]", f"IAE [{units}·s]", "saturated [% ticks]", "RMS Δu per tick", "max \\|θ\\|",
+            "supervisor"]
     if late_from_s is not None:
         cols.insert(5, f"RMS e_c from {late_from_s:g} s [{units}]")
     return "| " + " | ".join(cols) + " |\n|" + "---|" * len(cols)
@@ -122,6 +134,19 @@ def write(plan, result_list, docs_dir, elapsed_s, plan_path):
             default = results.get((bench, f"cmrac_rls.{ref}"))
             activity = default["summary"]["u_step_rms"] if default else None
             pis[bench][ref] = pick_pi(results, bench, ref, activity)
+
+    supervised = [r for r in result_list if r["run"].form != "seed"]
+    tripped = [r for r in supervised if r["summary"]["supervisor"]["faults_raised"] > 0]
+    lines += ["## The supervisor on the trials (issue 8)", "",
+              f"{len(supervised)} runs (robust forms and PIs) with the profiles' supervisor and its defaults; none has "
+              "an injected fault, so any fault here is either a false trip or a controller that really failed. "
+              f"{len(tripped)} raised a fault" + (":" if tripped else "."), ""]
+    for r in tripped:
+        lines.append(f"- {r['run'].bench} / {r['run'].label} / {r['run'].reference}: {supervisor_cell(r)}")
+    lines += ["" if tripped else "",
+              "The seed forms run as the thesis ran them, with the supervisor's control detectors off "
+              "(scripts/trials/trial_plan.py), so that their failures are reproduced rather than stopped; "
+              "docs/supervisor.md.", ""]
 
     lines += ["## Acceptance (issue 4)", "",
               "| profile | default controller | reference | RMS e_c | target | met | PI, best of grid | "

@@ -33,10 +33,13 @@ def run_one(cmracd, run, out_dir):
     cmd = [cmracd, "--config", run.profile, "--clock", "virtual", "--duration", str(run.duration_s), "--log", log,
            "--summary", summary] + run.set_arguments()
     p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
+    # 3: the supervisor raised a fault (docs/supervisor.md): a result, shown in the tables.
+    if p.returncode not in (0, 3):
         raise RuntimeError(f"trial {run.bench}/{run.id}: cmracd exited {p.returncode}\n{p.stderr}\ncommand: {cmd}")
     with open(summary) as f:
         s = json.load(f)
+    if (p.returncode == 3) != (s["supervisor"]["faults_raised"] > 0 or s["supervisor"]["final_state"] == "FAULT"):
+        raise RuntimeError(f"trial {run.bench}/{run.id}: exit {p.returncode} disagrees with the summary's faults")
     return {"run": run, "summary": s, "log": log, "log_metrics": log_metrics(log, s["warmup_s"], run)}
 
 

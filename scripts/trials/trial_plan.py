@@ -43,7 +43,17 @@ class Run:
         args = []
         for key, value in self.sets:
             args += ["--set", f"{key}={json.dumps(value)}"]
+        if self.form == "seed":
+            # The seed's laws as the thesis ran them, without a supervisor to stop
+            # their failures (docs/supervisor.md): the control detectors are off.
+            # The measurement, HAL and timing detectors stay on.
+            for detector in SEED_FORM_DETECTORS_OFF:
+                args += ["--set", f"supervisor.{detector}={{enabled: false}}"]
         return args
+
+
+SEED_FORM_DETECTORS_OFF = ("control_nonfinite", "control_pinned", "control_identifier", "control_tracking",
+                           "control_latch")
 
 
 def _substitute(value, point):

@@ -239,7 +239,7 @@ TEST(SocketCanSectionErrors, MissingPiecesAndChannelRules) {
   const ConfigError e = parse_error("hal:\n  driver: socketcan\n  sim: {preset: water_brake}\n");
   EXPECT_EQ(e.key_path(), "hal.socketcan");
   EXPECT_EQ(e.rule(), "is required when driver is socketcan (a mapping)");
-  EXPECT_EQ(e.line(), 2);  // an absent key: the line where the hal: mapping's keys start
+  EXPECT_EQ(e.line(), 1);  // an absent key: the line of its mapping's key, hal:
 }
 
 TEST(SocketCanSectionErrors, SafeStateAndReopenKeys) {
@@ -355,7 +355,8 @@ TEST(SocketCanProfiles, ChannelsAreTheSimPresetsAndSafeValuesTheSafeState) {
 }
 
 // The hardware profile is the sim profile with another hal: the file's
-// other sections must stay copies of the sim profile's (its header says so).
+// other sections must stay copies of the sim profile's (its header says so),
+// but for the supervisor's, which waits for the operator on a real bench.
 TEST(SocketCanProfiles, EverythingButHalIsTheSimProfiles) {
   for (const auto& [hw, sim] : std::vector<std::pair<std::string, std::string>>{{"water_brake", "water_brake_sim"},
                                                                                 {"air_heater", "air_heater_sim"}}) {
@@ -367,7 +368,7 @@ TEST(SocketCanProfiles, EverythingButHalIsTheSimProfiles) {
     for (const auto& kv : b) keys_b.push_back(kv.first.Scalar());
     EXPECT_EQ(keys_a, keys_b);
     for (const std::string& key : keys_b) {
-      if (key == "hal" || key == "profile") continue;
+      if (key == "hal" || key == "profile" || key == "supervisor") continue;
       EXPECT_EQ(YAML::Dump(a[key]), YAML::Dump(b[key])) << key << " differs from " << sim << ".yaml";
     }
   }

@@ -65,20 +65,33 @@ TEST(StuckDetector, FrozenOutputWhileTheActuatorMoves) {
 
 TEST(LatchDetector, AnErrorThatDoesNotShrinkAtTheRail) {
   LatchDetector l(4, 10.0, 0.1);  // judge every 4 ticks at the rail; errors above 10 only
-  // Shrinking 100 -> 85 over the stretch (15 % > 10 %): not latched; then 85 -> 84: latched.
-  EXPECT_FALSE(l.update(true, 100.0));
-  EXPECT_FALSE(l.update(true, 95.0));
-  EXPECT_FALSE(l.update(true, 90.0));
-  EXPECT_FALSE(l.update(true, 85.0));
-  EXPECT_FALSE(l.update(true, 85.0));
-  EXPECT_FALSE(l.update(true, 84.5));
-  EXPECT_FALSE(l.update(true, 84.2));
-  EXPECT_TRUE(l.update(true, 84.0));
+  // y = 200 above y_m = 100 (e = +100), y not coming down: 100 -> 85 shrinks 15 %
+  // (> 10 %): not latched; then 85 -> 84 with y still: latched.
+  EXPECT_FALSE(l.update(true, 100.0, 200.0));
+  EXPECT_FALSE(l.update(true, 95.0, 200.0));
+  EXPECT_FALSE(l.update(true, 90.0, 200.0));
+  EXPECT_FALSE(l.update(true, 85.0, 200.0));
+  EXPECT_FALSE(l.update(true, 85.0, 200.0));
+  EXPECT_FALSE(l.update(true, 84.5, 200.0));
+  EXPECT_FALSE(l.update(true, 84.2, 200.0));
+  EXPECT_TRUE(l.update(true, 84.0, 200.0));
   // Off the rail, or a small error, never.
   LatchDetector m(2, 10.0, 0.1);
-  EXPECT_FALSE(m.update(false, 100.0));
-  EXPECT_FALSE(m.update(true, 5.0));
-  EXPECT_FALSE(m.update(true, 5.0));
+  EXPECT_FALSE(m.update(false, 100.0, 0.0));
+  EXPECT_FALSE(m.update(true, 5.0, 0.0));
+  EXPECT_FALSE(m.update(true, 5.0, 0.0));
+}
+
+TEST(LatchDetector, ASlewingActuatorWorkingTheErrorOffIsNoLatch) {
+  // A step the actuator cannot follow at the model's pace: e = y - y_m stays
+  // at -1000 while y climbs 0 -> 300 (30 % of the error) in the stretch.
+  LatchDetector l(4, 10.0, 0.1);
+  const double y[] = {0.0, 100.0, 200.0, 300.0};
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(l.update(true, -1000.0, y[i]));
+  // The same plateau with y moving away from y_m (falling while below it): latched.
+  LatchDetector m(4, 10.0, 0.1);
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(m.update(true, -1000.0, -y[i]));
+  EXPECT_TRUE(m.update(true, -1000.0, -y[3]));
 }
 
 TEST(OverrunDetector, MissedDeadlinesInARowOrInAWindow) {

@@ -70,11 +70,14 @@ Log read_log(const std::string& path) {
 
 struct Outcome {
   daemon::ProfileRunResult result;
-  Log log;
+  Log log;                      // one row per tick
+  std::vector<double> stop_row;  // the orderly stop's row
   const sup::FaultReport& report() const { return result.supervisor; }
 };
 
-Outcome run(const std::string& profile_file, std::vector<std::string> overrides, double duration_s) {
+// expect_confirmed: the driver confirms the safe value at the stop (not so when its writes are refused).
+Outcome run(const std::string& profile_file, std::vector<std::string> overrides, double duration_s,
+            bool expect_confirmed = true) {
   overrides.push_back("log.decimation=1");
   const config::Profile profile = config::load_profile(profile_file, overrides);
   daemon::ProfileRun run(profile);
@@ -82,9 +85,17 @@ Outcome run(const std::string& profile_file, std::vector<std::string> overrides,
   options.virtual_clock = true;
   options.duration_s = duration_s;
   options.log_file = ::testing::TempDir() + "cmracd_fault_matrix.csv";
-  Outcome o{run.run(options), {}};
+  Outcome o{run.run(options), {}, {}};
   o.log = read_log(options.log_file);
   std::remove(options.log_file.c_str());
+  // The orderly stop's row is the last: the safe value (0 on both benches). The checks below are on the ticks.
+  EXPECT_FALSE(o.log.rows.empty());
+  if (!o.log.rows.empty()) {
+    o.stop_row = o.log.rows.back();
+    o.log.rows.pop_back();
+    EXPECT_EQ(o.stop_row[o.log.col("u")], 0.0);
+  }
+  EXPECT_EQ(o.result.safe_state_confirmed, expect_confirmed);
   return o;
 }
 
@@ -293,11 +304,8 @@ TEST(FaultMatrix, HalReadFailureIsSafeAndSelfClearing) {
   expect_bumpless_reentry(o, i, kBrakeRange, kBrakeBlend, kBrakeRefill, kBrakeParameters, kBrakeEstimates, kBrakeRefill);
 }
 
-TEST(FaultMatrix, RefusedWriteIsLatchedAndTheWatchdogStops) {
-  const Outcome o = run(kBrake,
-                        {"hal.sim.watchdog={}", "supervisor.watchdog={channel: watchdog}",
-                         "hal.sim.faults=[{kind: write_error, start_s: 3}]"},
-                        5);
+TEST(FaultMatrix, RefusedWriteIsLatchedAndTheSafeStateReportedUnconfirmed) {
+  const Outcome o = run(kBrake, {"hal.sim.faults=[{kind: write_error, start_s: 3}]"}, 5, false);
   const std::size_t i = o.log.first_with(sup::FaultClass::hal_write);
   EXPECT_NEAR(o.log.at(i, "t"), 3.0, 1e-9);
   EXPECT_EQ(o.log.state(i), sup::State::fault);
