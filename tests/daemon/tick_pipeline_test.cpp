@@ -99,6 +99,28 @@ TEST(TickPipeline, AWholeRunAllocatesNothing) {
   EXPECT_GT(ring.dropped(), 0u);
 }
 
+// The fault paths allocate nothing either: a lost measurement (TRIPPED and
+// back, a re-entry), a refused write (FAULT), the events ring filling.
+TEST(TickPipeline, FaultsReentriesAndEventsAllocateNothing) {
+  auto sim = hal::sim::air_heater_bench();
+  sim.faults.push_back(hal::sim::FaultEvent{hal::sim::FaultKind::nan, 100.0, 5.0});
+  sim.faults.push_back(hal::sim::FaultEvent{hal::sim::FaultKind::spike, 300.0, 0.25, 2.0});
+  sim.faults.push_back(hal::sim::FaultEvent{hal::sim::FaultKind::write_error, 400.0, 5.0});
+  Bench b(sim);
+  SpscRing<TelemetryRecord> ring(1 << 12);
+  SpscRing<supervisor::Event> events(4);
+  auto cfg = heater_pipeline();
+  cfg.supervisor.commands = {{350.0, supervisor::Command::acknowledge}, {351.0, supervisor::Command::arm}};
+  TickPipeline p(cfg, b.driver, *b.slot, nullptr, &ring, &events, &b.driver.truth());
+  VirtualClock clock;
+  const test::AllocationScope scope;
+  run_loop(p, clock, 0.25, 4 * 500, nullptr);
+  (void)p.stop(4 * 500, 0.0);
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_GE(p.supervisor().tally().total_raised(), 3u) << "lost, rate and write faults were raised";
+  EXPECT_GT(events.dropped(), 0u) << "the event ring filled and dropped";
+}
+
 }  // namespace
 }  // namespace cmracd::daemon
 
