@@ -181,8 +181,10 @@ void Supervisor::begin_tick(std::int64_t k, double t_s, std::int64_t missed) {
     (void)command(script_[next_script_++].command);
   if (missed > 0) {
     missed_total_ += missed;
-    // The regressors would span the gap: back in as after any other.
-    if (state_ == State::running) reenter();
+    // The regressors span the gap now: no adaptation until they hold fresh
+    // samples only. The law and its reference go on (a late tick is no
+    // reason to restart the reference from y or blend the command).
+    refill_left_ = std::max(refill_left_, refill_ticks_);
   }
   condition(FaultClass::timing_overrun, config_.overrun.response.enabled && overrun_.update(k, missed),
             static_cast<double>(missed));

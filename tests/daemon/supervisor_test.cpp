@@ -280,12 +280,14 @@ TEST(Supervisor, ARefusedWriteIsALatchedFault) {
   EXPECT_EQ(l.sup.active_faults(), bit(FaultClass::hal_write));
 }
 
-TEST(Supervisor, MissedDeadlinesReenterAndTripTheOverrunDetector) {
+TEST(Supervisor, MissedDeadlinesFreezeAdaptationAndTripTheOverrunDetector) {
   Loop l;
   l.tick();
-  l.tick(5.0, false, 0.0, 2);  // two missed: a re-entry, below the 3 in a row
+  EXPECT_TRUE(l.last_plan.adapt);
+  EXPECT_DOUBLE_EQ(l.tick(7.0, false, 0.0, 2), 7.0);  // two missed, below the 3 in a row: no blend, no re-seat
   EXPECT_EQ(l.sup.state(), State::running);
-  EXPECT_TRUE(l.last_plan.reseat);
+  EXPECT_FALSE(l.last_plan.reseat);
+  EXPECT_FALSE(l.last_plan.adapt) << "the regressors span the gap";
   l.tick(5.0, false, 0.0, 1);
   EXPECT_EQ(l.sup.state(), State::fault);
   EXPECT_EQ(l.sup.active_faults(), bit(FaultClass::timing_overrun));
