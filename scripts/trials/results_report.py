@@ -142,8 +142,9 @@ def write(plan, result_list, docs_dir, elapsed_s, plan_path):
               "an injected fault, so any fault here is either a false trip or a controller that really failed. "
               f"{len(tripped)} raised a fault" + (":" if tripped else "."), ""]
     for r in tripped:
-        lines.append(f"- {r['run'].bench} / {r['run'].label} / {r['run'].reference}: {supervisor_cell(r)}")
-    lines += ["" if tripped else "",
+        dz = " with its dead zone" if r["run"].dead_zone else ""
+        lines.append(f"- {r['run'].bench} / {r['run'].label}{dz} / reference '{r['run'].reference}': {supervisor_cell(r)}")
+    lines += ["",
               "The seed forms run as the thesis ran them, with the supervisor's control detectors off "
               "(scripts/trials/trial_plan.py), so that their failures are reproduced rather than stopped; "
               "docs/supervisor.md.", ""]

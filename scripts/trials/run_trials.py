@@ -58,6 +58,10 @@ def log_metrics(path, warmup_s, run):
 
     header, c = plot_log.read_log(path)
     t, ym, yt, ec = c["t"], c["ym"], c.get("y_true"), c["e_c"]
+    # The last row is the orderly stop's (the safe value at t = the duration), not a tick.
+    ticks = len(t) - 1 if t and t[-1] >= run.duration_s - 1e-9 else len(t)
+    t, ym, ec = t[:ticks], ym[:ticks], ec[:ticks]
+    yt = yt[:ticks] if yt else yt
     late = run.late_from_s
 
     def rms(values):
