@@ -13,6 +13,7 @@ namespace cmracd::daemon {
 class LatencyHistogram {
  public:
   static constexpr std::int64_t kBins = 10000;  // 0 .. 9999 µs; later wake-ups go to the overflow bin
+  static constexpr std::int64_t kOverflowBin = -1;  // percentile_us() when q falls in the overflow bin
 
   LatencyHistogram() : counts_(static_cast<std::size_t>(kBins), 0) {}
 
@@ -36,7 +37,9 @@ class LatencyHistogram {
 
   // The smallest bin b (µs) with at least q of the samples at or below b's
   // upper edge: the latency is < b + 1 µs for a fraction q of the ticks.
-  // -1 when q falls in the overflow bin.
+  // kOverflowBin when q falls in the overflow bin (>= kBins µs), which
+  // callers must name, never print as a bin; 0 without samples (check
+  // samples() first: the summary prints null then).
   std::int64_t percentile_us(double q) const {
     if (samples_ == 0) return 0;
     const double need = q * static_cast<double>(samples_);
@@ -45,7 +48,7 @@ class LatencyHistogram {
       seen += counts_[static_cast<std::size_t>(b)];
       if (static_cast<double>(seen) >= need) return b;
     }
-    return -1;
+    return kOverflowBin;
   }
 
  private:

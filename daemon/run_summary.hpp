@@ -3,8 +3,19 @@
 // per-step overshoot and 2 % settling time, saturation fraction, parameter
 // ranges, tick and drop counts. Accumulated in the tick with fixed storage
 // (no allocation); formatted as text or JSON at exit.
+//
+// It never makes up a number for "no data" (issue 9 item 5): RMS, IAE and
+// max |e_c| are over the valid samples after the warm-up (e_c and y finite;
+// the pipeline sets e_c NaN when the measurement is unusable), reported with
+// their count (valid_samples, invalid_samples), and null in JSON / "no valid
+// samples" in text when there is none. A step during which any tick's
+// measurement was invalid is marked invalid, its overshoot and settling
+// null. A latency percentile in the overflow bin is named: JSON "p99": null
+// with "p99_overflow": true (the _overflow keys are always there), text
+// "p99 >= 10 ms".
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "control/controller_io.hpp"
@@ -19,6 +30,18 @@ struct StepResponse {
   double r_to = 0.0;
   double overshoot_pct = 0.0;   // beyond r_to, in % of |r_to - r_from|
   double settling_time_s = -1;  // last exit from the 2 % band, from t_start; -1: never settled
+  // False when the measurement (y or e_c) was not finite for at least one
+  // tick of the step's window: overshoot and settling are then unknown.
+  bool valid = true;
+  std::uint64_t invalid_ticks = 0;
+};
+
+// What became of the CSV log (CsvLogWriter::outcome(), after its stop()).
+struct LogOutcome {
+  std::uint64_t rows_written = 0;  // rows the output accepted whole
+  std::uint64_t rows_lost = 0;     // rows not (wholly) written after an I/O error
+  std::string error;               // the first error, with the path; empty: none
+  bool failed() const { return !error.empty(); }
 };
 
 struct SummaryConfig {
@@ -44,11 +67,15 @@ class RunSummary {
   void finish(double t_end_s);  // closes the last step
 
   std::uint64_t ticks() const { return ticks_; }
+  // After the warm-up: samples with a finite e_c and y, and the others.
+  std::uint64_t valid_samples() const { return counted_; }
+  std::uint64_t invalid_samples() const { return invalid_; }
+  // Over the valid samples; NaN (JSON null) when there is none.
   double rms_error() const;
-  double iae() const { return iae_; }
-  double max_abs_error() const { return max_abs_; }
-  double u_step_rms() const;  // RMS of u(t) - u(t-1) after the warm-up
-  double saturated_fraction() const { return ticks_ ? static_cast<double>(limited_) / static_cast<double>(ticks_) : 0.0; }
+  double iae() const;
+  double max_abs_error() const;
+  double u_step_rms() const;  // RMS of u(t) - u(t-1) after the warm-up; NaN without one
+  double saturated_fraction() const;  // NaN without a tick
   int steps_recorded() const { return n_steps_; }
   int steps_seen() const { return steps_seen_; }
   const StepResponse& step(int i) const { return steps_[static_cast<std::size_t>(i)]; }
@@ -65,6 +92,9 @@ class RunSummary {
     const LatencyHistogram* latency = nullptr;
     std::int64_t overruns = 0;
     const supervisor::FaultReport* supervisor = nullptr;  // the supervisor's part, when given
+    // The CSV log's rows written and lost and its first error; none: no log
+    // (the summary's log_* keys are then null).
+    std::optional<LogOutcome> log;
   };
   std::string to_json(const Extra& extra) const;
   std::string to_text(const Extra& extra) const;
@@ -73,7 +103,7 @@ class RunSummary {
   void close_step(double t_s);
 
   SummaryConfig config_;
-  std::uint64_t ticks_ = 0, counted_ = 0, limited_ = 0;
+  std::uint64_t ticks_ = 0, counted_ = 0, invalid_ = 0, limited_ = 0;
   double sum_sq_ = 0.0, iae_ = 0.0, max_abs_ = 0.0, last_t_ = 0.0, dt_ = 0.0;
   double prev_setpoint_ = 0.0;
   bool have_prev_ = false;

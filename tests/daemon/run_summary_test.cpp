@@ -75,6 +75,144 @@ TEST(RunSummary, OvershootAndParameterRanges) {
   EXPECT_NE(json.find("\"parameter_ranges\": [[1, 3], [-2, -1]]"), std::string::npos) << json;
 }
 
+// Issue 9 item 5: no number is made up for "no data".
+TEST(RunSummary, AllNaNRunReportsNullMetricsNotZero) {
+  // A sensor that read NaN the whole run: 100 ticks after the 0.5 s warm-up,
+  // none valid. RMS, IAE and max are unknown, not 0.
+  RunSummary s(SummaryConfig{0.5, 1e-9, 0.02});
+  const double nan = std::nan("");
+  for (int k = 0; k < 150; ++k) s.add(0.01 * k, 1.0, nan, nan, false, nullptr, 0);
+  s.finish(1.5);
+  EXPECT_EQ(s.valid_samples(), 0u);
+  EXPECT_EQ(s.invalid_samples(), 100u);  // t = 0.50 .. 1.49
+  EXPECT_TRUE(std::isnan(s.rms_error()));
+  EXPECT_TRUE(std::isnan(s.iae()));
+  EXPECT_TRUE(std::isnan(s.max_abs_error()));
+  const auto json = s.to_json({});
+  EXPECT_NE(json.find("\"valid_samples\": 0,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"invalid_samples\": 100,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"rms_error\": null,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"iae\": null,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"max_abs_error\": null,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"u_step_rms\": null,"), std::string::npos) << json;  // no actuation either
+  const auto text = s.to_text({});
+  EXPECT_NE(text.find("no valid samples (100 invalid)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("RMS"), std::string::npos) << text;
+}
+
+TEST(RunSummary, MetricsAreOverTheValidSamplesWithTheirCount) {
+  // 100 ticks of 0.01 s: e_c = 3 on the even ticks, NaN on the odd ones
+  // (and, on ticks 10 and 20, a finite e_c with a NaN y: invalid too).
+  // Valid: 48 samples of 3 -> RMS 3, max 3; IAE 47 * 3 * 0.01 = 1.41 (the
+  // first tick, k = 0, has no interval before it).
+  RunSummary s;
+  for (int k = 0; k < 100; ++k) {
+    const bool nan_y = k == 10 || k == 20;
+    const double e = k % 2 ? std::nan("") : 3.0;
+    s.add(0.01 * k, 0.0, nan_y ? std::nan("") : 0.0, e, false, nullptr, 0);
+  }
+  EXPECT_EQ(s.valid_samples(), 48u);
+  EXPECT_EQ(s.invalid_samples(), 52u);
+  EXPECT_NEAR(s.rms_error(), 3.0, 1e-12);
+  EXPECT_NEAR(s.max_abs_error(), 3.0, 1e-12);
+  EXPECT_NEAR(s.iae(), 47 * 3.0 * 0.01, 1e-9);
+  const auto json = s.to_json({});
+  EXPECT_NE(json.find("\"valid_samples\": 48,\n  \"invalid_samples\": 52,"), std::string::npos) << json;
+  EXPECT_NE(s.to_text({}).find("48 valid samples (52 invalid): RMS 3,"), std::string::npos) << s.to_text({});
+}
+
+TEST(RunSummary, AStepWithNaNMeasurementsIsInvalidNotSettled) {
+  // Step 1 (0 -> 1 at 1 s): y NaN from 1.2 s to 1.3 s, then at the target.
+  // Before the fix a NaN y was never "outside the band", so a step measured
+  // through NaN reported "settling 0.001 s". Step 2 (1 -> 2 at 3 s): y
+  // jumps to 2.25 (25 % overshoot) then sits at 2: valid, settled after one tick.
+  RunSummary s;
+  const double dt = 0.01;
+  for (int k = 0; k < 500; ++k) {
+    const double t = dt * k;
+    const double r = t < 1.0 - 1e-9 ? 0.0 : (t < 3.0 - 1e-9 ? 1.0 : 2.0);
+    double y = r;
+    if (t > 1.2 - 1e-9 && t < 1.3 - 1e-9) y = std::nan("");
+    if (k == 300) y = 2.25;
+    s.add(t, r, y, y - r, false, nullptr, 0);
+  }
+  s.finish(5.0);
+  ASSERT_EQ(s.steps_recorded(), 2);
+  EXPECT_FALSE(s.step(0).valid);
+  EXPECT_EQ(s.step(0).invalid_ticks, 10u);  // t = 1.20 .. 1.29
+  EXPECT_LT(s.step(0).settling_time_s, 0.0);
+  EXPECT_TRUE(std::isnan(s.step(0).overshoot_pct));
+  EXPECT_TRUE(s.step(1).valid);
+  EXPECT_NEAR(s.step(1).overshoot_pct, 25.0, 1e-9);
+  EXPECT_NEAR(s.step(1).settling_time_s, dt, 1e-9);
+  const auto json = s.to_json({});
+  EXPECT_NE(json.find("\"valid\": false, \"invalid_ticks\": 10, \"overshoot_pct\": null, \"settling_time_s\": null"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"valid\": true, \"invalid_ticks\": 0, \"overshoot_pct\": 25"), std::string::npos) << json;
+  const auto text = s.to_text({});
+  EXPECT_NE(text.find("step 1 at 1.000 s: 0 -> 1, invalid: measurement not valid for 10 ticks"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("step 2 at 3.000 s: 1 -> 2, overshoot 25.00 %, settling 0.010000 s"), std::string::npos) << text;
+}
+
+TEST(RunSummary, LatencyPercentilesInTheOverflowBinAreNamed) {
+  // 97 wake-ups at 5.5 us (bin 5), 3 at 12 ms (the overflow bin, >= 10 ms):
+  // p50 < 6 us; p99 needs 99 samples, only 97 lie in the bins -> overflow.
+  LatencyHistogram h;
+  for (int i = 0; i < 97; ++i) h.add(5'500);
+  for (int i = 0; i < 3; ++i) h.add(12'000'000);
+  RunSummary s;
+  s.add(0.0, 0.0, 0.0, 0.0, false, nullptr, 0);
+  RunSummary::Extra x;
+  x.latency = &h;
+  const auto json = s.to_json(x);
+  EXPECT_NE(json.find("\"p50\": 5, \"p50_overflow\": false, \"p99\": null, \"p99_overflow\": true, \"p99_9\": null, "
+                      "\"p99_9_overflow\": true, \"overflow_samples\": 3, \"overflow_from_us\": 10000, \"max\": 12000,"),
+            std::string::npos)
+      << json;
+  const auto text = s.to_text(x);
+  EXPECT_NE(text.find("p50 < 6 us, p99 >= 10 ms, p99.9 >= 10 ms, max 12000.00 us; 3 wake-ups >= 10 ms;"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("< 0 us"), std::string::npos) << text;
+  // No samples at all: null, not 0.
+  LatencyHistogram empty;
+  x.latency = &empty;
+  EXPECT_NE(s.to_json(x).find("\"mean\": null, \"p50\": null, \"p50_overflow\": false"), std::string::npos)
+      << s.to_json(x);
+  EXPECT_NE(s.to_text(x).find("wake-up latency: no samples"), std::string::npos) << s.to_text(x);
+}
+
+TEST(RunSummary, LogRowsWrittenLostAndTheErrorAreReported) {
+  RunSummary s;
+  s.add(0.0, 0.0, 0.0, 0.0, false, nullptr, 0);
+  RunSummary::Extra x;
+  // No log: the keys are there, null.
+  auto json = s.to_json(x);
+  EXPECT_NE(json.find("\"log_rows_written\": null,\n  \"log_rows_lost\": null,\n  \"log_error\": null,"),
+            std::string::npos)
+      << json;
+  EXPECT_EQ(s.to_text(x).find("log:"), std::string::npos);
+  // A whole log.
+  x.log = LogOutcome{20000, 0, ""};
+  json = s.to_json(x);
+  EXPECT_NE(json.find("\"log_rows_written\": 20000,\n  \"log_rows_lost\": 0,\n  \"log_error\": null,"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(s.to_text(x).find("log: 20000 rows written, 0 lost\n"), std::string::npos) << s.to_text(x);
+  // A failed one; the path's quote, backslash and newline are escaped.
+  x.log = LogOutcome{791, 19209, "writing the log 'a\"b\\c\nd.csv': File too large"};
+  json = s.to_json(x);
+  EXPECT_NE(json.find("\"log_rows_written\": 791,\n  \"log_rows_lost\": 19209,\n"
+                      "  \"log_error\": \"writing the log 'a\\\"b\\\\c\\nd.csv': File too large\","),
+            std::string::npos)
+      << json;
+  EXPECT_NE(s.to_text(x).find("log: 791 rows written, 19209 lost: writing the log 'a\"b\\c\\x0ad.csv': File too large\n"),
+            std::string::npos)
+      << s.to_text(x);
+}
+
 TEST(CsvLogWriter, WritesHeaderAndEveryRecordPushed) {
   const std::string path = ::testing::TempDir() + "cmracd_csv_test.csv";
   SpscRing<TelemetryRecord> ring(1024);
