@@ -13,6 +13,7 @@ target_link_libraries(cmracd_supervisor PUBLIC cmracd_control cmracd_hal PRIVATE
 add_library(cmracd_daemon_core STATIC
   loop_clock.cpp
   csv_log_writer.cpp
+  output_files.cpp
   run_summary.cpp
   tick_pipeline.cpp
   loop_runner.cpp
