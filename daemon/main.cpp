@@ -4,13 +4,13 @@
 // daemon/stop_signals.hpp).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include "config/config_error.hpp"
 #include "config/profile.hpp"
 #include "daemon/command_line.hpp"
 #include "daemon/exit_code.hpp"
+#include "daemon/output_files.hpp"
 #include "daemon/profile_run.hpp"
 #include "daemon/stop_signals.hpp"
 
@@ -29,20 +29,14 @@ int run(const cmracd::daemon::CommandLine& cli) {
     std::cout << "# configuration is valid\n";
     return 0;
   }
-  // Opened before the run: an unwritable path fails now, not after an hour on the bench.
-  std::ofstream summary_out;
-  if (!cli.summary_file.empty()) {
-    summary_out.open(cli.summary_file);
-    if (!summary_out) {
-      std::cerr << "cmracd: cannot write the summary to '" << cli.summary_file << "'\n";
-      return daemon::kExitRuntime;
-    }
-  }
+  // Opened before the run: an unwritable path or one file for both fails now,
+  // not after an hour on the bench; the summary file appears whole or not at all.
+  daemon::OutputFiles outputs = daemon::open_output_files(cli.log_file, cli.summary_file);
   daemon::StopSignals::install();
   daemon::ProfileRunOptions options;
   options.virtual_clock = cli.virtual_clock;
   options.duration_s = cli.duration_s;
-  options.log_file = cli.log_file;
+  options.log_output = &outputs.log;
   options.stop = &daemon::StopSignals::flag();
   // An ActivationError or RealtimeError reaches main's handler: its message, exit code 1.
   daemon::ProfileRunResult r = run.run(options);
@@ -55,16 +49,17 @@ int run(const cmracd::daemon::CommandLine& cli) {
   outcome.faults = r.supervisor.went_wrong();
   outcome.safe_state_confirmed = r.safe_state_confirmed;
   const bool by_signal = r.stopped_by_signal && signo;
-  outcome.data_lost = r.extra.dropped_records > 0 || (by_signal && daemon::StopSignals::is_output_failure(signo));
+  outcome.data_lost = r.extra.dropped_records > 0 || (by_signal && daemon::StopSignals::is_output_failure(signo)) ||
+                      (r.extra.log && (r.extra.log->rows_lost > 0 || r.extra.log->failed()));
   outcome.unexpected_signal = by_signal && !daemon::StopSignals::is_request(signo);
 
   std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
             << r.summary.to_text(r.extra);
-  if (summary_out.is_open()) {
-    summary_out << r.summary.to_json(r.extra);
-    summary_out.close();
-    if (!summary_out) {
-      std::cerr << "cmracd: writing the summary to '" << cli.summary_file << "' failed\n";
+  if (r.extra.log && r.extra.log->failed()) std::cerr << "cmracd: the log failed: " << r.extra.log->error << "\n";
+  if (outputs.summary.is_open()) {
+    const std::string err = outputs.summary.commit(r.summary.to_json(r.extra));
+    if (!err.empty()) {
+      std::cerr << "cmracd: " << err << "\n";
       outcome.data_lost = true;
     }
   }
@@ -87,6 +82,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     return run(cli);
+  } catch (const daemon::OutputConflictError& e) {
+    std::cerr << "cmracd: " << e.what() << "\n";
+    return daemon::kExitConfig;
   } catch (const daemon::UsageError& e) {
     std::cerr << "cmracd: " << e.what() << "\n" << daemon::usage_text();
     return daemon::kExitConfig;

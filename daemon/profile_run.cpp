@@ -14,7 +14,8 @@ namespace cmracd::daemon {
 
 namespace {
 constexpr std::size_t kEventRingCapacity = 4096;
-constexpr double kStopLogWaitS = 0.5;  // room for the stop's row in a full log ring
+constexpr double kStopLogWaitS = 0.05;    // room for the stop's row in a full log ring
+constexpr double kLogFlushTimeoutS = 0.05; // what is left for the writer to flush at the stop
 }
 
 ProfileRun::ProfileRun(const config::Profile& profile)
@@ -30,11 +31,16 @@ ProfileRun::ProfileRun(const config::Profile& profile)
 ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   std::unique_ptr<SpscRing<TelemetryRecord>> ring;
   std::unique_ptr<CsvLogWriter> writer;
-  if (!options.log_file.empty()) {
+  const bool have_log = (options.log_output && options.log_output->is_open()) || !options.log_file.empty();
+  if (have_log) {
     ring = std::make_unique<SpscRing<TelemetryRecord>>(profile_.log.ring_capacity);
     const auto& n = controller_->names();
-    writer = std::make_unique<CsvLogWriter>(
-        options.log_file, CsvColumns{bench_.truth != nullptr, n.parameters, n.estimates, n.closed_loop_errors}, *ring);
+    CsvColumns columns{bench_.truth != nullptr, n.parameters, n.estimates, n.closed_loop_errors};
+    writer = options.log_output && options.log_output->is_open()
+                 ? std::make_unique<CsvLogWriter>(std::move(*options.log_output), std::move(columns), *ring)
+                 : std::make_unique<CsvLogWriter>(options.log_file, std::move(columns), *ring);
+    // A stalled pipe must not hold the stop past a period (+ 100 ms) on the real clock.
+    writer->set_flush_timeout(kLogFlushTimeoutS);
   }
   if (bench_.driver->activate() != hal::HalStatus::ok && !bench_.driver->active())
     throw ActivationError("the HAL driver could not be activated: " + bench_.driver->activation_error());
@@ -43,6 +49,7 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   // On the virtual clock there is no deadline to protect: the log ring waits
   // instead of dropping, so a tuning log is whole. The real clock drops and counts.
   run_config.lossless_log = options.virtual_clock;
+  run_config.stop = options.stop;
   // Supervisor events: drained into the summary after the run (a full ring drops and counts).
   SpscRing<supervisor::Event> events(kEventRingCapacity);
   TickPipeline pipeline(run_config, *bench_.driver, *controller_, fallback_.get(), ring.get(), &events, bench_.truth);
@@ -77,7 +84,10 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   result.supervisor.final_state = pipeline.supervisor().state();  // what the run ended in, before the stop disarms
   result.stop_write = pipeline.stop(result.stats.next_tick, kStopLogWaitS);
   result.safe_state_confirmed = bench_.driver->deactivate();
-  if (writer) writer->stop();
+  if (writer) {
+    writer->stop();
+    result.extra.log = writer->outcome();
+  }
   bench_.driver->describe_counters(result.hal_counters);
 
   // The loop's time: the ticks run and the deadlines it skipped.

@@ -16,6 +16,7 @@
 #include "config/profile.hpp"
 #include "daemon/bench_factory.hpp"
 #include "daemon/loop_runner.hpp"
+#include "daemon/output_files.hpp"
 #include "daemon/run_summary.hpp"
 #include "daemon/supervisor/fault_report.hpp"
 
@@ -24,7 +25,10 @@ namespace cmracd::daemon {
 struct ProfileRunOptions {
   bool virtual_clock = true;
   std::optional<double> duration_s;     // none: until *stop
-  std::string log_file;                 // empty: no log
+  std::string log_file;                 // empty: no log (used when log_output is null)
+  // The log opened before the run (daemon/output_files.hpp); moved into the
+  // writer. A pointer because run() takes the options as const.
+  LogOutput* log_output = nullptr;
   // Raised (by a signal handler) to end the run: the loop's sleep is
   // interrupted and the orderly stop follows at once.
   const std::atomic<bool>* stop = nullptr;

@@ -143,7 +143,7 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
   summary_.add_actuation(t, record_.u);
   if (log_ && k % config_.log_decimation == 0) {
     if (config_.lossless_log)
-      while (log_->full()) std::this_thread::yield();
+      while (log_->full() && !(config_.stop && config_.stop->load(std::memory_order_relaxed))) std::this_thread::yield();
     log_->try_push(record_);
   }
 }

@@ -10,6 +10,7 @@
 // nothing, locks nothing shared, logs nothing
 // (tests/daemon/tick_allocation_test.cpp). Telemetry and supervisor events
 // leave through bounded SPSC rings that drop (and count) when full.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -45,6 +46,9 @@ struct PipelineConfig {
   // clock, where no deadline exists and a tuning run's log should be whole;
   // the real-time loop never waits (DESIGN.md).
   bool lossless_log = false;
+  // ... unless this is raised: a stop request ends the wait (a stalled log
+  // reader must not keep SIGTERM from stopping a virtual-clock run).
+  const std::atomic<bool>* stop = nullptr;
   SummaryConfig summary{};
   supervisor::SupervisorConfig supervisor{};
   supervisor::Bindings bindings{};  // resolved against the driver (bench_factory.cpp)

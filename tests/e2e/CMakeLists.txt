@@ -115,3 +115,6 @@ add_test(NAME e2e.signals_stop_brake COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_
          $<TARGET_FILE:cmracd> ${brake} 0.001 0 0.5 --set "supervisor.overrun={enabled: false}")
 add_test(NAME e2e.overrun_stall_real_clock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/overrun_stall.sh $<TARGET_FILE:cmracd> ${brake})
 set_tests_properties(e2e.overrun_stall_real_clock PROPERTIES TIMEOUT 200)
+
+# A failing log or summary is reported with exit code 4 and the lost rows counted (issue 9).
+add_test(NAME e2e.log_failures_are_reported COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_failure.sh $<TARGET_FILE:cmracd> ${brake})
