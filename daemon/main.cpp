@@ -44,6 +44,7 @@ int run(const cmracd::daemon::CommandLine& cli) {
   r.supervisor.ended_by = r.stopped_by_signal && signo ? daemon::StopSignals::name(signo) : "duration";
   r.supervisor.safe_state_confirmed = r.safe_state_confirmed;
   r.extra.supervisor = &r.supervisor;
+  r.extra.hal_counters = &r.hal_counters;
 
   daemon::RunOutcome outcome;
   outcome.faults = r.supervisor.went_wrong();

@@ -223,6 +223,12 @@ std::string RunSummary::to_json(const Extra& x) const {
          ", \"overruns\": " + std::to_string(x.overruns) + "},\n";
   }
   if (x.supervisor) j += "  \"supervisor\": " + x.supervisor->to_json() + ",\n";
+  if (x.hal_counters) {
+    j += "  \"hal_counters\": {";
+    for (std::size_t i = 0; i < x.hal_counters->size(); ++i)
+      j += std::string(i ? ", " : "") + "\"" + (*x.hal_counters)[i].first + "\": " + std::to_string((*x.hal_counters)[i].second);
+    j += "},\n";
+  }
   j += "  \"parameter_ranges\": [";
   for (int i = 0; i < n_theta_; ++i)
     j += std::string(i ? ", " : "") + "[" + num(theta_min(i)) + ", " + num(theta_max(i)) + "]";
@@ -281,6 +287,13 @@ std::string RunSummary::to_text(const Extra& x) const {
     }
   }
   if (x.supervisor) t += x.supervisor->to_text();
+  if (x.hal_counters) {
+    // The driver's counters, those that are not zero (all of them are in the JSON).
+    std::string c;
+    for (const auto& [name, value] : *x.hal_counters)
+      if (value) c += (c.empty() ? "" : ", ") + name + " " + std::to_string(value);
+    t += "hal: " + (c.empty() ? std::string("all counters 0") : c) + "\n";
+  }
   for (int i = 0; i < n_steps_; ++i) {
     const auto& s = steps_[static_cast<std::size_t>(i)];
     if (!s.valid) {

@@ -21,6 +21,7 @@
 #include "control/controller_io.hpp"
 #include "daemon/latency_histogram.hpp"
 #include "daemon/supervisor/fault_report.hpp"
+#include "hal/hal_driver.hpp"
 
 namespace cmracd::daemon {
 
@@ -92,6 +93,7 @@ class RunSummary {
     const LatencyHistogram* latency = nullptr;
     std::int64_t overruns = 0;
     const supervisor::FaultReport* supervisor = nullptr;  // the supervisor's part, when given
+    const hal::CounterList* hal_counters = nullptr;       // the driver's counters by name, when given
     // The CSV log's rows written and lost and its first error; none: no log
     // (the summary's log_* keys are then null).
     std::optional<LogOutcome> log;
