@@ -2,11 +2,14 @@
 // first-order adaptive laws. Keys and ranges: docs/configuration_controller.md.
 #include "config/first_order_controller_section.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "config/exact_numbers.hpp"
 #include "config/identifier_section.hpp"
 #include "config/law_check.hpp"
 #include "config/reference_model_section.hpp"
@@ -28,6 +31,14 @@ control::FirstOrderParameters<HasOffset> vector_n(const YamlSection& s, const st
   control::FirstOrderParameters<HasOffset> out;
   for (int i = 0; i < n; ++i) out(i) = v[static_cast<std::size_t>(i)];
   return out;
+}
+
+template <class Vector>
+std::string list_text(const Vector& v) {
+  std::ostringstream os;
+  use_exact_numbers(os);
+  os << yaml_list(v);
+  return os.str();
 }
 
 // The direct law MRAC-1 and CMRAC-1 share: form, reference model, plant
@@ -78,21 +89,25 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
              "theta y + k r cannot match");
     s.finish();
   }
-  if (c.has("theta0")) law.theta0 = vector_n<HasOffset>(c, "theta0");
+  const bool theta0_given = c.has("theta0");
+  if (theta0_given) law.theta0 = vector_n<HasOffset>(c, "theta0");
 
   if (robust) {
     if (c.has("seed")) c.fail("seed", "the seed: section applies to form: seed only");
+    // sgn(k*) = sgn(b_m) sgn(b_p): the side of zero the bounds keep k on.
+    const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.b_sign);
+    bool bounds_given = false;
     mods = c.section_if("robust");
     if (const auto& r = mods) {
       law.gamma = r->number_or("gamma", law.gamma, Range::positive());
       law.law_period_ticks = static_cast<std::uint32_t>(r->integer_or("law_period_ticks", 1, 1, 100000));
       if (const auto b = r->section_if("bounds")) {
+        bounds_given = true;
         law.bounds.lower = vector_n<HasOffset>(*b, "lower");
         law.bounds.upper = vector_n<HasOffset>(*b, "upper");
         for (int i = 0; i < n; ++i)
           if (!(law.bounds.lower(i) <= law.bounds.upper(i)))
             b->fail("upper", "must be >= lower element by element (element " + std::to_string(i) + ")");
-        const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.b_sign);
         if (k_sign > 0.0 && !(law.bounds.lower(control::kGain) > 0.0))
           b->fail("lower", "lower[1] (k) must be > 0: sgn(k*) = sgn(b_m) sgn(b_p) = +1 is known");
         if (k_sign < 0.0 && !(law.bounds.upper(control::kGain) < 0.0))
@@ -107,6 +122,21 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
                        : sat == "freeze" ? control::SaturationHandling::freeze
                                          : control::SaturationHandling::freeze_unless_sign_certain;
       // r->finish() is left to the caller: CMRAC reads its robust keys from the same section.
+    }
+    // Defaults that agree with each other: the law's default bounds keep k > 0,
+    // so with sgn(k*) = -1 they are mirrored; the default theta0 (zeros) is
+    // projected into the bounds (k = 1e-12 by default: a cold start).
+    if (!bounds_given && k_sign < 0.0) {
+      law.bounds.lower(control::kGain) = -law.bounds.upper(control::kGain);
+      law.bounds.upper(control::kGain) = -control::FirstOrderLawConfig<HasOffset>::default_bounds().lower(control::kGain);
+    }
+    if (!theta0_given) {
+      law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
+    } else if (!law.bounds.contains(law.theta0)) {
+      c.fail("theta0", "must lie inside robust.bounds (lower " + list_text(law.bounds.lower) + ", upper " +
+                           list_text(law.bounds.upper) +
+                           (bounds_given ? std::string(")") : std::string("; robust.bounds is not given: these are its defaults)")) +
+                           ", got " + list_text(law.theta0));
     }
   } else {
     if (c.has("robust")) c.fail("robust", "the robust: section applies to form: robust only");
@@ -126,7 +156,9 @@ void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOff
      << "\n";
   describe_reference_model(os, c.reference_model);
   os << "  plant: {b_sign: " << c.plant.b_sign;
-  if (robust) os << ", b_abs_min: " << c.plant.b_abs_min << ", b_abs_max: " << c.plant.b_abs_max;
+  // b_abs_min is unset (NaN) for MRAC, which does not use it: never written as "nan".
+  if (robust && std::isfinite(c.plant.b_abs_min)) os << ", b_abs_min: " << c.plant.b_abs_min;
+  if (robust) os << ", b_abs_max: " << c.plant.b_abs_max;
   os << "}\n";
   if (robust)
     os << "  scaling: {output_min: " << c.scaling.output.min << ", output_max: " << c.scaling.output.max
@@ -181,6 +213,23 @@ void describe_cmrac(std::ostream& os, const control::CmracFirstOrderConfig<HasOf
     os << ", gamma_couple: " << c.gamma_couple << "}\n";
 }
 
+// The values of the law's cross-key rules that no key gave (check_law names them).
+template <bool HasOffset>
+std::vector<DefaultUsed> defaults_used(const YamlSection& c, const control::FirstOrderLawConfig<HasOffset>& law) {
+  const bool robust = law.form == control::AdaptationForm::robust;
+  const std::string mods = robust ? "robust" : "seed";
+  const std::optional<YamlSection> m = c.section_if(mods);
+  std::vector<DefaultUsed> d;
+  std::ostringstream gamma;
+  use_exact_numbers(gamma);
+  gamma << law.gamma;
+  if (!m || !m->has("gamma")) d.push_back({mods + ".gamma", "gamma = ", gamma.str()});
+  if (robust && (!m || !m->has("bounds")))
+    d.push_back({"robust.bounds", "bounds", "lower " + list_text(law.bounds.lower) + ", upper " + list_text(law.bounds.upper)});
+  if (!c.has("theta0")) d.push_back({"theta0", "theta0 must", list_text(law.theta0)});
+  return d;
+}
+
 }  // namespace
 
 template <bool HasOffset>
@@ -188,17 +237,30 @@ control::FirstOrderLawConfig<HasOffset> parse_mrac_first_order(const YamlSection
   std::optional<YamlSection> mods;
   control::FirstOrderLawConfig<HasOffset> m = parse_law<HasOffset>(c, period_s, mods);
   if (mods) mods->finish();
-  check_law<control::MracFirstOrder<HasOffset>>(c, m);
+  check_law<control::MracFirstOrder<HasOffset>>(c, m, defaults_used(c, m));
   return m;
 }
 
 template <bool HasOffset>
 control::CmracFirstOrderConfig<HasOffset> parse_cmrac_first_order(const YamlSection& c, double period_s) {
+  using Identifier = typename control::CmracFirstOrderConfig<HasOffset>::Identifier;
   control::CmracFirstOrderConfig<HasOffset> m;
   std::optional<YamlSection> mods;
   m.law = parse_law<HasOffset>(c, period_s, mods);
+  const bool robust = m.law.form == control::AdaptationForm::robust;
+  // The robust CMRAC keeps |b^| in [b_abs_min, b_abs_max]: no default would be right for every plant.
+  if (robust && !std::isfinite(m.law.plant.b_abs_min))
+    c.section("plant").fail("b_abs_min", "is required for cmrac with form: robust (> 0, <= b_abs_max): the "
+                                         "identifier's b^ is kept at least this far from zero");
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
-  m.identifier = parse_identifier<typename control::CmracFirstOrderConfig<HasOffset>::Identifier>(c);
+  // identifier.theta0 [-a_p, b_p (, c)] by default: zeros, but b_p at the nearest value
+  // the robust law admits (sgn(b_p) b_abs_min), so that the default meets its rule.
+  ident::Vector<Identifier::kParameters> theta0 = ident::Vector<Identifier::kParameters>::Zero();
+  if (robust) theta0(1) = static_cast<double>(m.law.plant.b_sign) * m.law.plant.b_abs_min;
+  m.identifier = parse_identifier<Identifier>(c, theta0);
+  if (m.start_at_certainty_equivalence && !robust && !c.section("identifier").has("theta0"))
+    c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
+                                           "(zeros) has b_p = 0, which has no certainty-equivalence parameters");
   if (m.law.form == control::AdaptationForm::robust) {
     // At the controller level, as gamma_indirect of the second-order CMRAC.
     m.gamma_indirect = c.number_or("gamma_indirect", m.gamma_indirect, kZeroToTwo);
@@ -208,7 +270,10 @@ control::CmracFirstOrderConfig<HasOffset> parse_cmrac_first_order(const YamlSect
     m.gamma_couple = mods->number_or("gamma_couple", 0.0, Range::non_negative());
   }
   if (mods) mods->finish();
-  check_law<control::CmracFirstOrder<HasOffset>>(c, m);
+  std::vector<DefaultUsed> defaults = defaults_used(c, m.law);
+  if (!c.section("identifier").has("theta0"))
+    defaults.push_back({"identifier.theta0", "identifier theta0", list_text(theta0)});
+  check_law<control::CmracFirstOrder<HasOffset>>(c, m, defaults);
   return m;
 }
 

@@ -110,12 +110,13 @@ void describe_estimator(std::ostream& os, const EstimatorConfig& c) {
 }  // namespace
 
 template <class Identifier>
-typename Identifier::Config parse_identifier(const YamlSection& controller) {
+typename Identifier::Config parse_identifier(const YamlSection& controller,
+                                             const ident::Vector<Identifier::kParameters>& default_theta0) {
   constexpr int n = Identifier::kParameters;
   typename Identifier::Config id;
   const YamlSection s = controller.section("identifier");
   id.kind = control::identifier_kind_from_string(s.choice_or("kind", "rls", {"rls", "riv", "sl"}));
-  const ident::Vector<n> theta0 = s.has("theta0") ? vector_of<n>(s, "theta0") : ident::Vector<n>::Zero().eval();
+  const ident::Vector<n> theta0 = s.has("theta0") ? vector_of<n>(s, "theta0") : default_theta0;
   id.min_excitation_ratio = s.number_or("min_excitation_ratio", 0.0, kUnitHalfOpen);
   switch (id.kind) {
     case control::IdentifierKind::rls:
@@ -171,9 +172,12 @@ void describe_identifier(std::ostream& os, const typename Identifier::Config& id
   }
 }
 
-template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&);
-template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIdentifier>(const YamlSection&);
-template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&);
+template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&,
+                                                                            const ident::Vector<2>&);
+template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIdentifier>(const YamlSection&,
+                                                                                        const ident::Vector<3>&);
+template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&,
+                                                                              const ident::Vector<4>&);
 template void describe_identifier<FirstOrderIdentifier>(std::ostream&, const FirstOrderIdentifier::Config&);
 template void describe_identifier<FirstOrderOffsetIdentifier>(std::ostream&, const FirstOrderOffsetIdentifier::Config&);
 template void describe_identifier<SecondOrderIdentifier>(std::ostream&, const SecondOrderIdentifier::Config&);

@@ -29,9 +29,13 @@ class YamlSection;
 // `controller` is the whole controller section; reads and finishes its
 // `identifier` mapping. The structured prior exists only for the
 // second-order identifier (control/second_order_prior.hpp); elsewhere the key
-// is rejected with that reason.
+// is rejected with that reason. `default_theta0` is the initial estimate when
+// identifier.theta0 is not given: zeros, or what the caller derives so that
+// the default meets its own rules (the robust CMRAC-1 keeps |b^| >= b_abs_min).
 template <class Identifier>
-typename Identifier::Config parse_identifier(const YamlSection& controller);
+typename Identifier::Config parse_identifier(
+    const YamlSection& controller,
+    const ident::Vector<Identifier::kParameters>& default_theta0 = ident::Vector<Identifier::kParameters>::Zero());
 
 // The `identifier:` block, indented under `controller:`.
 template <class Identifier>
@@ -41,9 +45,12 @@ using FirstOrderIdentifier = control::PlantIdentifier<1, 1, false>;
 using FirstOrderOffsetIdentifier = control::PlantIdentifier<1, 1, true>;
 using SecondOrderIdentifier = control::PlantIdentifier<2, 2, false>;
 
-extern template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&);
-extern template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIdentifier>(const YamlSection&);
-extern template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&);
+extern template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&,
+                                                                                   const ident::Vector<2>&);
+extern template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIdentifier>(const YamlSection&,
+                                                                                               const ident::Vector<3>&);
+extern template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&,
+                                                                                     const ident::Vector<4>&);
 extern template void describe_identifier<FirstOrderIdentifier>(std::ostream&, const FirstOrderIdentifier::Config&);
 extern template void describe_identifier<FirstOrderOffsetIdentifier>(std::ostream&,
                                                                      const FirstOrderOffsetIdentifier::Config&);

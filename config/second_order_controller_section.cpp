@@ -3,9 +3,11 @@
 #include "config/second_order_controller_section.hpp"
 
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "config/exact_numbers.hpp"
 #include "config/identifier_section.hpp"
 #include "config/law_check.hpp"
 #include "config/reference_model_section.hpp"
@@ -79,15 +81,28 @@ void apply(const Common& common, LawConfig& m) {
 // k_sign = sgn(k*) = sgn(k_m) sgn(k_p): the side of zero the bounds must keep k on.
 control::RobustLawConfig<kN> parse_robust(const YamlSection& c, double k_sign) {
   control::RobustLawConfig<kN> r;
+  // The law's default box keeps k > 0; with sgn(k*) = -1 the default is its mirror image.
+  if (k_sign < 0.0) {
+    r.box.lower(control::kThetaK) = -r.box.upper(control::kThetaK);
+    r.box.upper(control::kThetaK) = -control::default_second_order_box<kN>().lower(control::kThetaK);
+  }
   const auto s = c.section_if("robust");
   if (!s) return r;
   r.gamma = s->number_or("gamma", r.gamma, Range::positive());
   r.rho_min = s->number_or("rho_min", r.rho_min, Range::positive());
   r.rho_max = s->number_or("rho_max", r.rho_max, Range::positive());
-  if (r.rho_min > r.rho_max) s->fail("rho_min", "must be <= rho_max (" + std::to_string(r.rho_max) + ")");
+  // A default in these rules is said to be one.
+  const auto given = [&](const char* key, double v) {
+    std::ostringstream os;
+    use_exact_numbers(os);
+    os << v;
+    return s->has(key) ? os.str() : os.str() + ", its default: robust." + key + " is not given";
+  };
+  if (r.rho_min > r.rho_max) s->fail("rho_min", "must be <= rho_max (" + given("rho_max", r.rho_max) + ")");
   if (!(r.gamma * r.rho_max < 2.0))
     s->fail("gamma", "gamma * rho_max must be < 2 (stability of the normalized augmented-error law), got " +
-                         std::to_string(r.gamma * r.rho_max));
+                         std::to_string(r.gamma * r.rho_max) + " (gamma " + given("gamma", r.gamma) + "; rho_max " +
+                         given("rho_max", r.rho_max) + ")");
   if (const auto b = s->section_if("bounds")) {
     r.box.lower = vector4(*b, "lower");
     r.box.upper = vector4(*b, "upper");
@@ -148,13 +163,21 @@ void describe_seed(std::ostream& os, const control::SeedLawConfig& s, bool cmrac
 
 }  // namespace
 
+// The default theta0 (u = r, k = 1) on the side of zero sgn(k*) puts k: u = -r when it is -1.
+template <class LawConfig>
+void default_theta0_sign(const YamlSection& c, LawConfig& m) {
+  if (!c.has("theta0")) m.theta0(control::kThetaK) = control::rho_sign(m.reference_model, m.k_p_sign);
+}
+
 control::MracSecondOrderConfig<false> parse_mrac_second_order(const YamlSection& c, double period_s) {
   control::MracSecondOrderConfig<false> m;
   apply(parse_common(c, period_s), m);
   if (m.form == control::AdaptationForm::robust) {
+    default_theta0_sign(c, m);
     m.robust = parse_robust(c, control::rho_sign(m.reference_model, m.k_p_sign));
     m.gamma_rho = c.number_or("gamma_rho", m.gamma_rho, kZeroToTwoClosed);
-    m.rho0 = c.number_or("rho0", m.rho0, Range::any());
+    // The default rho^(0) (1) on the sign's side, like theta0's k.
+    m.rho0 = c.number_or("rho0", control::rho_sign(m.reference_model, m.k_p_sign) * m.rho0, Range::any());
   } else {
     m.seed = parse_seed(c, false);
   }
@@ -167,7 +190,11 @@ control::CmracSecondOrderConfig<false> parse_cmrac_second_order(const YamlSectio
   apply(parse_common(c, period_s), m);
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
   m.identifier = parse_identifier<Identifier>(c);
+  if (m.start_at_certainty_equivalence && !c.section("identifier").has("theta0"))
+    c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
+                                           "(zeros) has k_p = 0, which has no certainty-equivalence parameters");
   if (m.form == control::AdaptationForm::robust) {
+    default_theta0_sign(c, m);
     m.robust = parse_robust(c, control::rho_sign(m.reference_model, m.k_p_sign));
     m.gamma_indirect = c.number_or("gamma_indirect", m.gamma_indirect, kZeroToTwo);
     m.b_p0_max = c.number_or("b_p0_max", m.b_p0_max, Range::open(0.0, 1.0));
