@@ -18,9 +18,12 @@ struct SetOverride {
 // Parses "key.path=value"; throws ConfigError naming the argument otherwise.
 SetOverride parse_set_argument(const std::string& argument);
 
+// "--set key.path=value": the source its messages name in place of a file.
+std::string set_source(const SetOverride& override_);
+
 // Applies one override to a document (a mapping). Missing intermediate
 // mappings are created; passing through a value that is not a mapping, or
-// an unparsable value, throws ConfigError (file "--set", line 0).
+// an unparsable value, throws ConfigError (file "--set key.path=value", line 0).
 void apply_override(YAML::Node& document, const SetOverride& override_);
 
 }  // namespace cmracd::config

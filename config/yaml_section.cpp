@@ -18,15 +18,31 @@ int mark_line(const YAML::Node& n) {
   return m.is_null() ? 0 : m.line + 1;
 }
 
+// A scalar as a message shows it: at most 60 bytes (cut at a character boundary).
+std::string shown(const std::string& s) {
+  if (s.size() <= 60) return "'" + s + "'";
+  std::size_t cut = 60;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  return "'" + s.substr(0, cut) + "...' (" + std::to_string(s.size()) + " bytes)";
+}
+
 std::string kind_of(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Map: return "a mapping";
     case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Scalar: return shown(n.Scalar());
     case YAML::NodeType::Null: return "empty";
     case YAML::NodeType::Undefined: break;
   }
   return "undefined";
+}
+
+// A quoted scalar carries YAML's non-specific tag "!" (yaml-cpp keeps it);
+// a plain one "?". Explicit tags never get here (strict_yaml.cpp).
+bool quoted(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"; }
+
+std::string not_quoted(const char* what, const YAML::Node& n) {
+  return std::string("must be ") + what + ", not a quoted string, got " + shown(n.Scalar());
 }
 
 }  // namespace
@@ -47,8 +63,8 @@ std::string Range::describe() const {
          (max_open ? ")" : "]");
 }
 
-YamlSection::YamlSection(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+YamlSection::YamlSection(YAML::Node node, std::string file, std::string path, int line)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), line_(line >= 0 ? line : mark_line(node_)) {
   if (!node_.IsMap()) {
     if (node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Map);  // "key:" with nothing below
     else throw ConfigError(file_, mark_line(node_), path_, "must be a mapping of keys to values, got " + kind_of(node_));
@@ -59,20 +75,20 @@ YamlSection YamlSection::root(const YAML::Node& doc, const std::string& file) { 
 
 bool YamlSection::has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
-int YamlSection::line() const { return mark_line(node_); }
-
 std::string YamlSection::key_path(const std::string& key) const {
   if (key.empty()) return path_;
   return path_.empty() ? key : path_ + "." + key;
 }
 
-int YamlSection::line_of(const std::string& key) const {
-  const YAML::Node n = node_[key];
-  return n ? mark_line(n) : line();
+int YamlSection::key_line(const std::string& key) const {
+  // The key's own line: a section's value (its first key) starts on the next one.
+  for (auto it = node_.begin(); it != node_.end(); ++it)
+    if (it->first.IsScalar() && it->first.Scalar() == key) return mark_line(it->first);
+  return line();
 }
 
 void YamlSection::fail(const std::string& key, const std::string& rule) const {
-  throw ConfigError(file_, key.empty() ? line() : line_of(key), key_path(key), rule);
+  throw ConfigError(file_, key.empty() ? line() : key_line(key), key_path(key), rule);
 }
 
 YAML::Node YamlSection::child(const std::string& key) const {
@@ -84,6 +100,7 @@ double YamlSection::number(const std::string& key, const Range& rule) const {
   const YAML::Node n = child(key);
   if (!n) fail(key, "is required (" + rule.describe() + ")");
   double v = 0.0;
+  if (quoted(n)) fail(key, not_quoted("a number", n));
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) fail(key, "must be a number, got " + kind_of(n));
   if (!rule.contains(v)) fail(key, rule.describe() + ", got " + format_number(v));
   return v;
@@ -98,6 +115,7 @@ long YamlSection::integer(const std::string& key, long min, long max) const {
   const std::string rule = "must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (!n) fail(key, "is required (" + rule + ")");
   long v = 0;
+  if (quoted(n)) fail(key, not_quoted("an integer", n));
   if (!n.IsScalar() || !YAML::convert<long>::decode(n, v)) fail(key, rule + ", got " + kind_of(n));
   if (v < min || v > max) fail(key, rule + ", got " + std::to_string(v));
   return v;
@@ -114,6 +132,7 @@ bool YamlSection::boolean_or(const std::string& key, bool fallback) const {
   }
   const YAML::Node n = child(key);
   bool v = false;
+  if (quoted(n)) fail(key, not_quoted("true or false", n));
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(key, "must be true or false, got " + kind_of(n));
   return v;
 }
@@ -135,7 +154,7 @@ std::string YamlSection::choice(const std::string& key, const std::vector<std::s
     if (v == c) return v;
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-  fail(key, "must be one of " + list + "; got '" + v + "'");
+  fail(key, "must be one of " + list + "; got " + shown(v));
 }
 
 std::string YamlSection::choice_or(const std::string& key, const std::string& fallback,
@@ -153,9 +172,10 @@ std::vector<double> YamlSection::numbers(const std::string& key, std::size_t min
   std::vector<double> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
     double v = 0.0;
-    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v) || !std::isfinite(v))
+    const bool ok = !quoted(n[i]) && n[i].IsScalar() && YAML::convert<double>::decode(n[i], v) && std::isfinite(v);
+    if (!ok)
       throw ConfigError(file_, mark_line(n[i]), key_path(key) + "[" + std::to_string(i) + "]",
-                        "must be a finite number, got " + kind_of(n[i]));
+                        quoted(n[i]) ? not_quoted("a finite number", n[i]) : "must be a finite number, got " + kind_of(n[i]));
     out.push_back(v);
   }
   return out;
@@ -173,7 +193,7 @@ std::optional<std::vector<double>> YamlSection::numbers_if(const std::string& ke
 YamlSection YamlSection::section(const std::string& key) const {
   const YAML::Node n = child(key);
   if (!n) fail(key, "is required (a mapping)");
-  return YamlSection(n, file_, key_path(key));
+  return YamlSection(n, file_, key_path(key), key_line(key));
 }
 
 std::optional<YamlSection> YamlSection::section_if(const std::string& key) const {
@@ -189,7 +209,10 @@ std::vector<YamlSection> YamlSection::sections(const std::string& key) const {
   std::vector<YamlSection> out;
   if (!n || n.IsNull()) return out;
   if (!n.IsSequence()) fail(key, "must be a list, got " + kind_of(n));
-  for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, key_path(key) + "[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const int item_line = mark_line(n[i]);  // an empty item ("- ") has no mapping of its own
+    out.emplace_back(n[i], file_, key_path(key) + "[" + std::to_string(i) + "]", item_line > 0 ? item_line : key_line(key));
+  }
   return out;
 }
 

@@ -2,7 +2,10 @@
 // Typed, checked reading of one YAML mapping. Every read names its key; a
 // missing required key, a wrong type or a value outside its rule throws a
 // ConfigError carrying file, line and the full key path; finish() rejects
-// keys nobody read (typos do not silently fall back to defaults).
+// keys nobody read (typos do not silently fall back to defaults). Where a
+// number, an integer or a boolean is expected, the scalar must be plain:
+// '0.25' (quoted) is text, and is refused, as are values that are not
+// finite (.nan, .inf).
 //
 //   YamlSection loop = root.section("loop");
 //   double period = loop.number("period_s", Range::positive());
@@ -37,7 +40,8 @@ struct Range {
 
 class YamlSection {
  public:
-  YamlSection(YAML::Node node, std::string file, std::string path);
+  // `line`: where the section is written (its key's line); by default the node's own.
+  YamlSection(YAML::Node node, std::string file, std::string path, int line = -1);
 
   // The root section of a parsed document.
   static YamlSection root(const YAML::Node& doc, const std::string& file);
@@ -45,7 +49,10 @@ class YamlSection {
   bool has(const std::string& key) const;
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
-  int line() const;  // 1-based line of this section
+  int line() const { return line_; }  // 1-based line of this section's key (0: made by --set)
+  // 1-based line of `key` if this mapping has it, else this section's line;
+  // 0 for a node that --set created (it has no line in the file).
+  int key_line(const std::string& key) const;
 
   double number(const std::string& key, const Range& rule) const;
   double number_or(const std::string& key, double fallback, const Range& rule) const;
@@ -76,11 +83,11 @@ class YamlSection {
  private:
   YAML::Node child(const std::string& key) const;  // marks the key used
   std::string key_path(const std::string& key) const;
-  int line_of(const std::string& key) const;
 
   YAML::Node node_;
   std::string file_;
   std::string path_;
+  int line_ = 0;
   mutable std::set<std::string> used_;
 };
 

@@ -165,7 +165,7 @@ TEST(ControllerSection, RobustMracParses) {
   EXPECT_DOUBLE_EQ(c->rho0, 0.5);
   EXPECT_DOUBLE_EQ(c->theta0(3), -6.0);
   // The law rejects rho0 outside [rho_min, rho_max]: reported at the controller section.
-  expect_error(replaced(mrac, "rho0: 0.5", "rho0: 9"), {"controller", "rho0", "  type: mrac"});
+  expect_error(replaced(mrac, "rho0: 0.5", "rho0: 9"), {"controller", "rho0", "controller:"});
 }
 
 TEST(ControllerSection, FirstOrderNeedsAFirstOrderReferenceModel) {
@@ -260,7 +260,7 @@ TEST(ControllerSection, FirstOrderErrorsNameFileLineKeyAndRule) {
   expect_error(replaced(kMrac1, "[-5, 0.001, -50]", "[-5, -1, -50]"),
                {"controller.robust.bounds.lower", "must be > 0", "lower: [-5, -1, -50]"});
   // A rule only the law knows (stability: gamma |b_p|max,pu = 90 * 0.2 * 5 / 30 = 3 >= 2), at the section.
-  expect_error(replaced(kMrac1, "gamma: 30", "gamma: 90"), {"controller", "stability condition", "  type: mrac"});
+  expect_error(replaced(kMrac1, "gamma: 30", "gamma: 90"), {"controller", "stability condition", "controller:"});
   // Keys of CMRAC or of the other form are unknown keys.
   expect_error(replaced(kMrac1, "  offset: true\n", "  offset: true\n  gamma_indirect: 0.1\n"),
                {"controller.gamma_indirect", "unknown key", "gamma_indirect"});
@@ -306,7 +306,7 @@ TEST(ControllerSection, WrongTypesChoicesAndListsAreRejected) {
   expect_error(replaced(kCmrac, "upper: [20, 2, 50, 50]", "upper: [20, 2, 50]"),
                {"controller.robust.bounds.upper", "list of 4 numbers", "upper: [20, 2, 50]"});
   expect_error(replaced(kCmrac, "  scaling: {output_min: 0, output_max: 5000, input_min: 0, input_max: 10}\n", ""),
-               {"controller.scaling", "required", "  type: cmrac"});
+               {"controller.scaling", "required", "controller:"});
 }
 
 TEST(ControllerSection, IdentifierCovarianceRules) {
@@ -340,7 +340,7 @@ TEST(ControllerSection, IdentifierMatrixCovarianceRules) {
   expect_error(replaced(kCmrac, p0, "matrix: [1, 0, 0, 1]"),
                {"controller.identifier.p0.matrix", "16", "matrix:"});
   expect_error(replaced(kCmrac, p0, p0 + "\n      diagonal: [1, 1, 1, 1]"),
-               {"controller.identifier.p0", "exactly one of diagonal, matrix or structured_prior", "structured_prior: {"});
+               {"controller.identifier.p0", "exactly one of diagonal, matrix or structured_prior", "p0:"});
 }
 
 // The first-order identifier reads the same keys as the second-order one; the

@@ -478,9 +478,8 @@ TEST(HalSectionErrors, AHalRuleOnAValueNotInTheFileSaysWhereItCameFrom) {
   const std::string text = "hal:\n  driver: sim\n  sim:\n    preset: air_heater\n    actuator:\n      min: 6\n";
   const ConfigError e = parse_error(text);
   EXPECT_EQ(e.key_path(), "hal.sim.actuator.max");
-  // The deepest section written, actuator:, whose line (YamlSection::line(),
-  // yaml-cpp's mark of a block mapping) is that of its first key.
-  EXPECT_EQ(e.line(), line_of(text, "min: 6"));
+  // The deepest section written, actuator:, at its key's line (YamlSection::line()).
+  EXPECT_EQ(e.line(), line_of(text, "actuator:"));
   EXPECT_EQ(e.rule(),
             "must be > min (6), got 5.1 (hal.sim.actuator.max is not in the file: its value comes from preset "
             "'air_heater' or the built-in defaults)");

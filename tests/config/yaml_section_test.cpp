@@ -95,7 +95,7 @@ TEST(SetOverride, RejectsMalformedArguments) {
   EXPECT_NE(expect_error([] { parse_set_argument("faults[0].t=3"); }).rule().find("list elements"), std::string::npos);
   YAML::Node doc = YAML::Load(kDoc);
   const auto e = expect_error([&] { apply_override(doc, parse_set_argument("loop.name.x=1")); });
-  EXPECT_EQ(e.file(), "--set");
+  EXPECT_EQ(e.file(), "--set loop.name.x=1");
   EXPECT_NE(e.rule().find("'loop.name' is a value"), std::string::npos) << e.rule();
 }
 
