@@ -64,12 +64,20 @@ def run_cmracd(cmracd, duration_s, priority, cpu):
         summary = os.path.join(d, "summary.json")
         rt = json.dumps({"priority": priority, "lock_memory": True, "cpu": cpu, "cpu_dma_latency_us": 0})
         cmd = [cmracd, "--config", "config/profiles/water_brake_sim.yaml", "--clock", "real", "--duration",
-               str(duration_s), "--summary", summary, "--set", f"loop.realtime={rt}"]
+               str(duration_s), "--summary", summary, "--set", f"loop.realtime={rt}",
+               # Measured here is every wake-up, late ones included: the supervisor's overrun
+               # detector would (rightly) end the run in FAULT at the first stall.
+               "--set", "supervisor.overrun={enabled: false}"]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
             sys.exit(f"compare_jitter: cmracd failed ({p.returncode}): {p.stderr.strip()}")
         with open(summary) as f:
             return json.load(f)["wake_up_latency_us"]
+
+
+def edge(v):
+    """A percentile's upper bin edge in µs; None (cmracd's overflow bin) is >= 10 ms."""
+    return "≥ 10000" if v is None else f"< {v + 1}"
 
 
 def main():
@@ -85,9 +93,9 @@ def main():
     rows = []
     for k in range(a.rounds):
         c = run_cyclictest(ticks, a.priority, a.cpu)
-        print(f"round {k + 1}: cyclictest mean {c['mean']} us, p99 < {c['p99'] + 1} us, max {c['max']} us", flush=True)
+        print(f"round {k + 1}: cyclictest mean {c['mean']} us, p99 {edge(c['p99'])} us, max {c['max']} us", flush=True)
         m = run_cmracd(a.cmracd, a.duration, a.priority, a.cpu)
-        print(f"round {k + 1}: cmracd     mean {m['mean']:.1f} us, p99 < {m['p99'] + 1} us, max {m['max']:.1f} us",
+        print(f"round {k + 1}: cmracd     mean {m['mean']:.1f} us, p99 {edge(m['p99'])} us, max {m['max']:.1f} us",
               flush=True)
         rows.append((c, m))
 
@@ -107,14 +115,16 @@ def main():
              "", "| round | tool | samples | mean [µs] | p50 [µs] | p99 [µs] | p99.9 [µs] | max [µs] |",
              "|---|---|---|---|---|---|---|---|"]
     for k, (c, m) in enumerate(rows):
-        lines.append(f"| {k + 1} | cyclictest | {c['samples']} | {c['mean']:.0f} | < {c['p50'] + 1} | < {c['p99'] + 1} | "
-                     f"< {c['p99_9'] + 1} | {c['max']:.0f} |")
-        lines.append(f"| {k + 1} | cmracd | {m['samples']} | {m['mean']:.1f} | < {m['p50'] + 1} | < {m['p99'] + 1} | "
-                     f"< {m['p99_9'] + 1} | {m['max']:.1f} |")
+        lines.append(f"| {k + 1} | cyclictest | {c['samples']} | {c['mean']:.0f} | {edge(c['p50'])} | {edge(c['p99'])} | "
+                     f"{edge(c['p99_9'])} | {c['max']:.0f} |")
+        lines.append(f"| {k + 1} | cmracd | {m['samples']} | {m['mean']:.1f} | {edge(m['p50'])} | {edge(m['p99'])} | "
+                     f"{edge(m['p99_9'])} | {m['max']:.1f} |")
     lines += ["", "| statistic (all rounds) | cyclictest | cmracd | cmracd / cyclictest | within 10 % |", "|---|---|---|---|---|"]
     for key, label, agg in (("mean", "mean", lambda v: sum(v) / len(v)), ("p99", "p99 (upper edge)", max),
                             ("p99_9", "p99.9 (upper edge)", max), ("max", "max", max)):
-        cv, mv = agg(total(key, 0)), agg(total(key, 1))
+        # An overflowing percentile (None) counts as the histogram's top, 10 ms.
+        cv = agg([10000 if v is None else v for v in total(key, 0)])
+        mv = agg([10000 if v is None else v for v in total(key, 1)])
         if key in ("p99", "p99_9"):
             cv, mv = cv + 1, mv + 1
         ratio = mv / cv if cv else float("nan")
