@@ -1,7 +1,9 @@
 #include "daemon/command_line.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <set>
 
 namespace cmracd::daemon {
 
@@ -11,7 +13,8 @@ const char* usage_text() {
          "  --config FILE     YAML profile (config/profiles/*.yaml)\n"
          "  --set K=V         override one key of the profile (repeatable), e.g. --set loop.period_s=0.001\n"
          "  --clock C         real (default: absolute clock_nanosleep deadlines) or virtual (no sleeping)\n"
-         "  --duration S      run S seconds of loop time, then exit 0 (required with --clock virtual)\n"
+         "  --duration S      run S seconds of loop time (a decimal number, at least one loop period),\n"
+         "                    then exit 0 (required with --clock virtual)\n"
          "  --log FILE        write the CSV log (t, r, ym, y, u, ...) to FILE\n"
          "  --summary FILE    also write the run summary as JSON to FILE\n"
          "  --check-config    validate, print the resolved profile and exit\n"
@@ -19,14 +22,77 @@ const char* usage_text() {
          "exit codes: 0 done, 2 bad configuration or arguments, 1 runtime failure\n";
 }
 
+namespace {
+
+// A decimal number as a person writes one: digits, an optional fraction and
+// exponent, no sign, no hex (0x10), no inf or nan, no spaces.
+bool decimal_number(const std::string& v) {
+  std::size_t i = 0, digits = 0;
+  const auto is_digit = [&](std::size_t k) { return k < v.size() && v[k] >= '0' && v[k] <= '9'; };
+  while (is_digit(i)) ++i, ++digits;
+  if (i < v.size() && v[i] == '.') {
+    ++i;
+    while (is_digit(i)) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < v.size() && (v[i] == 'e' || v[i] == 'E')) {
+    ++i;
+    if (i < v.size() && (v[i] == '+' || v[i] == '-')) ++i;
+    if (!is_digit(i)) return false;
+    while (is_digit(i)) ++i;
+  }
+  return i == v.size();
+}
+
+double parse_duration(const std::string& v) {
+  if (!decimal_number(v))
+    throw UsageError("--duration must be a decimal number of seconds > 0 (e.g. 600 or 0.5), got '" + v + "'");
+  const double d = std::strtod(v.c_str(), nullptr);
+  if (!std::isfinite(d)) throw UsageError("--duration " + v + " is too large to be a number of seconds");
+  if (!(d > 0.0)) throw UsageError("--duration must be > 0 seconds, got '" + v + "'");
+  return d;
+}
+
+std::string shortest(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int digits = 1; digits <= 17; ++digits) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    if (std::strtod(b, nullptr) == v) return b;
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::int64_t duration_ticks(double duration_s, double period_s) {
+  const double ticks = duration_s / period_s;
+  const std::string what = "--duration " + shortest(duration_s) + " s at loop.period_s " + shortest(period_s) + " s";
+  if (!(ticks <= static_cast<double>(kMaxRunTicks)))  // also keeps llround below defined
+    throw UsageError(what + " is " + shortest(ticks) + " ticks, more than the " + std::to_string(kMaxRunTicks) +
+                     " (2^53) a run may have");
+  const std::int64_t n = std::llround(ticks);  // as daemon::ProfileRun counts them
+  if (n < 1) throw UsageError(what + " rounds to 0 ticks: a run needs at least one");
+  return n;
+}
+
+void check_duration(const CommandLine& cli, double period_s) {
+  if (cli.duration_s) (void)duration_ticks(*cli.duration_s, period_s);
+}
+
 CommandLine parse_command_line(int argc, const char* const* argv) {
   CommandLine c;
+  std::set<std::string> seen;
   auto value = [&](int& i, const std::string& flag) -> std::string {
     if (i + 1 >= argc) throw UsageError(flag + " needs a value");
     return argv[++i];
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    // Every flag but --set once: a second --config or --log silently replacing the first runs something else.
+    if (a.rfind("--", 0) == 0 && a != "--set" && !seen.insert(a).second)
+      throw UsageError(a + " is given twice; give it once");
     if (a == "--config") c.config_file = value(i, a);
     else if (a == "--set") c.overrides.push_back(value(i, a));
     else if (a == "--clock") {
@@ -35,12 +101,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       else if (v == "real") c.virtual_clock = false;
       else throw UsageError("--clock must be real or virtual, got '" + v + "'");
     } else if (a == "--duration") {
-      const std::string v = value(i, a);
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !std::isfinite(d) || !(d > 0.0))
-        throw UsageError("--duration must be a number of seconds > 0, got '" + v + "'");
-      c.duration_s = d;
+      c.duration_s = parse_duration(value(i, a));
     } else if (a == "--log") c.log_file = value(i, a);
     else if (a == "--summary") c.summary_file = value(i, a);
     else if (a == "--check-config") c.check_config = true;
