@@ -3,16 +3,7 @@
 # electronics.
 #
 # Everything below except hal: is a copy of air_heater_sim.yaml, so that the controller tuned in
-# simulation is the one that runs on the bench. KEEP controller:, loop:, reference:, output:, # The supervisor (docs/supervisor.md): as the sim profile's, but a real heater
-# waits for the operator: READY (heater off) until armed. Until the operator
-# socket exists (issue 12) arm it by a scripted command, e.g.
-#   --set 'supervisor.commands=[{t_s: 5, command: arm}]'
-supervisor:
-  arm: operator
-  control_tracking: {band_fraction: 0.025}
-  control_latch: {min_error_fraction: 0.01}
-
-log:
+# simulation is the one that runs on the bench. KEEP controller:, loop:, reference:, output:, log:
 # and summary: THE SAME AS air_heater_sim.yaml when either changes (tests/config checks it).
 # The channel names and scalings are the sim preset's (hal/sim/bench_presets.cpp).
 #
@@ -95,6 +86,15 @@ output:
   min: 0
   max: 5
   rate_limit_per_s: 1
+
+# The supervisor (docs/supervisor.md): as the sim profile's, but a real heater
+# waits for the operator: READY (heater off) until armed. Until the operator
+# socket exists (issue 12) arm it by a scripted command, e.g.
+#   --set 'supervisor.commands=[{t_s: 5, command: arm}]'
+supervisor:
+  arm: operator
+  control_tracking: {band_fraction: 0.025}
+  control_latch: {min_error_fraction: 0.01}
 
 log:
   decimation: 1

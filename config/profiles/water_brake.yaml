@@ -2,17 +2,7 @@
 # module on can0 (node 1) reads the load-cell amplifier and drives the E/P valve.
 #
 # Everything below except hal: is a copy of water_brake_sim.yaml, so that the controller tuned in
-# simulation is the one that runs on the bench. KEEP controller:, loop:, reference:, output:, # The supervisor (docs/supervisor.md): its defaults; a real brake waits for
-# the operator: READY (valve at its safe 0 V) until armed. Until the operator
-# socket exists (issue 12) arm it by a scripted command, e.g.
-#   --set 'supervisor.commands=[{t_s: 5, command: arm}]'
-# Wire the e-stop's auxiliary contact and the watchdog relay (docs/supervisor.md,
-# "The safety chain") to CAN signals in hal.socketcan and name them here:
-#   estop: {channel: estop}, watchdog: {channel: watchdog}
-supervisor:
-  arm: operator
-
-log:
+# simulation is the one that runs on the bench. KEEP controller:, loop:, reference:, output:, log:
 # and summary: THE SAME AS water_brake_sim.yaml when either changes (tests/config checks it).
 # The channel names and scalings are the sim preset's (hal/sim/bench_presets.cpp), so the loop sees
 # the same engineering units on both HALs.
@@ -97,6 +87,16 @@ controller:
 output:
   min: 0
   max: 10
+
+# The supervisor (docs/supervisor.md): its defaults; a real brake waits for
+# the operator: READY (valve at its safe 0 V) until armed. Until the operator
+# socket exists (issue 12) arm it by a scripted command, e.g.
+#   --set 'supervisor.commands=[{t_s: 5, command: arm}]'
+# Wire the e-stop's auxiliary contact and the watchdog relay (docs/supervisor.md,
+# "The safety chain") to CAN signals in hal.socketcan and name them here:
+#   estop: {channel: estop}, watchdog: {channel: watchdog}
+supervisor:
+  arm: operator
 
 log:
   decimation: 10
