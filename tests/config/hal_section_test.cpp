@@ -365,7 +365,8 @@ TEST(HalSectionErrors, BadChoice) {
   e = parse_error(text);
   EXPECT_EQ(e.key_path(), "hal.sim.faults[0].kind");
   EXPECT_EQ(e.line(), line_of(text, "kind: noise"));
-  EXPECT_EQ(e.rule(), "must be one of nan, stuck, dropout, out_of_range, write_error, actuator_stuck; got 'noise'");
+  EXPECT_EQ(e.rule(), "must be one of nan, stuck, dropout, out_of_range, write_error, actuator_stuck, spike, read_error, "
+                      "estop, stall; got 'noise'");
   e = parse_error("hal:\n  driver: sim\n  sim: {preset: heater}\n");
   EXPECT_EQ(e.rule(), "must be one of none, air_heater, water_brake, water_brake_arx; got 'heater'");
   EXPECT_EQ(e.line(), 3);
@@ -409,7 +410,7 @@ TEST(HalSectionErrors, MissingRequiredPieces) {
   EXPECT_EQ(e.rule(), "needs lut_output too (a table is given whole)");
   e = parse_error("hal: {driver: sim, sim: {preset: air_heater, faults: [{kind: nan, start_s: 1, value: 3}]}}");
   EXPECT_EQ(e.key_path(), "hal.sim.faults[0].value");
-  EXPECT_EQ(e.rule(), "applies only to faults of kind stuck and out_of_range");
+  EXPECT_EQ(e.rule(), "applies only to faults of kind stuck, out_of_range, spike and stall");
   e = parse_error("hal: {driver: sim, sim: {preset: air_heater, command: {name: 'heater v'}}}");
   EXPECT_EQ(e.key_path(), "hal.sim.command.name");
   EXPECT_NE(e.rule().find("must be an identifier"), std::string::npos);
