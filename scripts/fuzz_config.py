@@ -672,6 +672,49 @@ def write_stream(out, seed, count, bases, start=0):
     out.write(b"END\n")
 
 
+def self_test(driver, bases, timeout):
+    """The driver's checks can fail: mutants whose expectation is wrong on purpose must each be reported."""
+    name, text = bases[0]
+    lines = parse_lines(text)
+    period = next(l for l in keys(lines) if l.path == ("loop", "period_s"))
+    raw = [l.raw for l in lines]
+    raw[period.idx] = replace_value(period, "0.5")
+    changed = join(raw)
+    wrong = [  # (mutant, what the driver must say)
+        (Mutant("valid_said_refused", text, "refuse", 0, "is given twice"), "accepted, but must be refused"),
+        (Mutant("changed_said_same", changed, "same"), "describes differently from its base"),
+        (Mutant("bad_said_accepted", text + "\nloop: {}\n", "accept"), "refused, but must be accepted"),
+        (Mutant("wrong_line", text + "\nloop: {}\n", "refuse", 1, "is given twice"), "refused at line"),
+        (Mutant("wrong_rule", text + "\nloop: {}\n", "refuse", 0, "nests deeper"), "the rule does not say"),
+        (Mutant("file_said_set", text + "\nloop: {}\n", "set", 0, "", ["log.decimation=2"]), "not blamed on a --set"),
+    ]
+    import io
+    buf = io.BytesIO()
+    buf.write(b"CMRACD-FUZZ 1\n")
+    b = text.encode()
+    buf.write(b"BASE %s %d\n" % (name.encode(), len(b)) + b + b"\n")
+    for i, (m, _) in enumerate(wrong):
+        mb = as_bytes(m.text)
+        need = m.need.replace(" ", "_") or "-"
+        buf.write(b"MUTANT %d %s %s %s %d %s %d %d\n" % (i, name.encode(), m.kind.encode(), m.expect.encode(), m.line,
+                                                          need.encode(), len(m.sets), len(mb)) + mb + b"\n")
+        for st in m.sets:
+            sb = as_bytes(st)
+            buf.write(b"SET %d\n" % len(sb) + sb + b"\n")
+    buf.write(b"END\n")
+    r = subprocess.run([driver, "--timeout", str(timeout), "-"], input=buf.getvalue(), capture_output=True)
+    err = r.stderr.decode(errors="replace")
+    ok = r.returncode == 1
+    for i, (m, said) in enumerate(wrong):
+        found = any(l.startswith("FAIL mutant %d " % i) and said in l for l in err.splitlines())
+        print("self-test: %-20s %s" % (m.kind, "reported" if found else "NOT REPORTED (wanted: %s)" % said))
+        ok = ok and found
+    if not ok:
+        print(err)
+    print("self-test: %s" % ("the driver reports every wrong expectation" if ok else "FAILED"))
+    return 0 if ok else 1
+
+
 def load_bases(directory):
     bases = []
     for f in sorted(os.listdir(directory)):
@@ -694,6 +737,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=1, help="drivers run side by side, each on a share of the mutants")
     ap.add_argument("--show", type=int, metavar="ID", help="print mutant ID (its text and --set arguments) and exit")
     ap.add_argument("--write", metavar="DIR", help="write the mutants as files (ID_KIND.yaml, ID_KIND.set) and exit")
+    ap.add_argument("--self-test", action="store_true",
+                    help="check that the driver reports mutants whose expectation is wrong on purpose")
     args = ap.parse_args()
     bases = load_bases(args.profiles)
 
@@ -719,6 +764,8 @@ def main():
         return 0
     if not args.driver:
         ap.error("--driver is required to run the mutants")
+    if args.self_test:
+        return self_test(args.driver, bases, args.timeout)
 
     jobs = max(1, min(args.jobs, args.count))
     with tempfile.TemporaryDirectory(prefix="cmracd-fuzz-") as tmp:

@@ -19,3 +19,7 @@ add_test(NAME config.fuzz
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_config.py
                  --driver $<TARGET_FILE:cmracd-config-fuzz> --count 10000 --jobs 2)
 set_tests_properties(config.fuzz PROPERTIES TIMEOUT 300)
+# The driver's checks can fail: mutants with a wrong expectation on purpose must each be reported.
+add_test(NAME config.fuzz_self_test
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_config.py
+                 --driver $<TARGET_FILE:cmracd-config-fuzz> --self-test)
