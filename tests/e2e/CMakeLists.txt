@@ -113,6 +113,10 @@ add_test(NAME e2e.signals_stop_heater COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal
          $<TARGET_FILE:cmracd> ${heater} 10 0 0.5)
 add_test(NAME e2e.signals_stop_brake COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop.sh
          $<TARGET_FILE:cmracd> ${brake} 0.001 0 0.5 --set "supervisor.overrun={enabled: false}")
+# The exit time is cmracd's stop, not the sanitizer's: LeakSanitizer's scan at
+# process exit (ASan build) alone takes ~50 ms of the 100 ms budget. Leaks are
+# checked by every other test.
+set_tests_properties(e2e.signals_stop_heater e2e.signals_stop_brake PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 add_test(NAME e2e.overrun_stall_real_clock COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/overrun_stall.sh $<TARGET_FILE:cmracd> ${brake})
 set_tests_properties(e2e.overrun_stall_real_clock PROPERTIES TIMEOUT 200)
 
