@@ -72,13 +72,13 @@ void resolve_supervisor(const config::Profile& p, const hal::HalDriver& driver, 
   sup::Bindings& b = c.bindings;  // the rest the pipeline fills from the driver and the controllers
   const hal::LinearScaling& us = driver.output_config(c.actuator_output).scaling;
   if (p.output.u_min < us.eng_low() || p.output.u_max > us.eng_high())
-    throw config::ConfigError(p.file, 0, "output", "the output range [" + std::to_string(p.output.u_min) + ", " +
+    config::fail_at(p, p.output.u_max > us.eng_high() ? "output.max" : "output.min", "the output range [" + std::to_string(p.output.u_min) + ", " +
                                                        std::to_string(p.output.u_max) + "] must lie inside the actuator channel '" +
                                                        p.actuator_channel + "' range [" + std::to_string(us.eng_low()) +
                                                        ", " + std::to_string(us.eng_high()) + "]");
   const auto input = [&](const std::string& name, const std::string& key) {
     const auto i = driver.find_input(name);
-    if (!i) throw config::ConfigError(p.file, 0, key, "the driver has no input named '" + name + "'");
+    if (!i) config::fail_at(p, key, "the driver has no input named '" + name + "'");
     return static_cast<int>(*i);
   };
   if (!s.estop.channel.empty()) b.estop_input = input(s.estop.channel, "supervisor.estop.channel");
@@ -86,10 +86,8 @@ void resolve_supervisor(const config::Profile& p, const hal::HalDriver& driver, 
     b.plant_limit_inputs[i] = input(s.plant_limits[i].channel, "supervisor.plant_limits[" + std::to_string(i) + "].channel");
   if (!s.watchdog.channel.empty()) {
     const auto w = driver.find_output(s.watchdog.channel);
-    if (!w) throw config::ConfigError(p.file, 0, "supervisor.watchdog.channel",
-                                      "the driver has no output named '" + s.watchdog.channel + "'");
-    if (*w == c.actuator_output)
-      throw config::ConfigError(p.file, 0, "supervisor.watchdog.channel", "must not be the actuator channel");
+    if (!w) config::fail_at(p, "supervisor.watchdog.channel", "the driver has no output named '" + s.watchdog.channel + "'");
+    if (*w == c.actuator_output) config::fail_at(p, "supervisor.watchdog.channel", "must not be the actuator channel");
     c.watchdog_output = *w;
     b.watchdog_output = static_cast<int>(*w);
   }

@@ -14,12 +14,14 @@ const char* usage_text() {
          "  --set K=V         override one key of the profile (repeatable), e.g. --set loop.period_s=0.001\n"
          "  --clock C         real (default: absolute clock_nanosleep deadlines) or virtual (no sleeping)\n"
          "  --duration S      run S seconds of loop time (a decimal number, at least one loop period),\n"
-         "                    then exit 0 (required with --clock virtual)\n"
+         "                    then stop (required with --clock virtual)\n"
          "  --log FILE        write the CSV log (t, r, ym, y, u, ...) to FILE\n"
          "  --summary FILE    also write the run summary as JSON to FILE\n"
          "  --check-config    validate, print the resolved profile and exit\n"
          "  --help, --version\n"
-         "exit codes: 0 done, 2 bad configuration or arguments, 1 runtime failure\n";
+         "exit codes: 0 done (or stopped by SIGTERM/SIGINT), 1 could not run, 2 bad configuration or\n"
+         "  arguments, 3 a fault was raised (or the safe state was not confirmed), 4 data lost,\n"
+         "  5 stopped by another signal (docs/supervisor.md)\n";
 }
 
 namespace {

@@ -22,7 +22,12 @@ namespace {
 
 int run(const cmracd::daemon::CommandLine& cli) {
   using namespace cmracd;
-  const config::Profile profile = config::load_profile(cli.config_file, cli.overrides);
+  // The daemon's own checks (channels against the driver, the supervisor's
+  // bindings) run inside the loader, so that their errors are blamed on the
+  // --set that caused them as the loader's are.
+  const config::Profile profile = config::load_profile(cli.config_file, cli.overrides,
+                                                       [](const config::Profile& p) { const daemon::ProfileRun check(p); });
+  daemon::check_duration(cli, profile.period_s);
   daemon::ProfileRun run(profile);  // builds and checks every part before anything starts
   if (cli.check_config) {
     std::cout << config::describe(profile);

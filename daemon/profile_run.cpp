@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "daemon/command_line.hpp"
 #include "daemon/csv_log_writer.hpp"
 #include "daemon/loop_clock.hpp"
 #include "daemon/realtime_setup.hpp"
@@ -59,9 +60,8 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   if (writer) writer->start();
   StopSignals::unblock();
 
-  const std::int64_t ticks = options.duration_s
-                                 ? static_cast<std::int64_t>(std::llround(*options.duration_s / profile_.period_s))
-                                 : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t ticks = options.duration_s ? duration_ticks(*options.duration_s, profile_.period_s)
+                                                 : std::numeric_limits<std::int64_t>::max();
   VirtualClock virtual_clock;
   RealClock real_clock(options.stop);
   LoopClock& clock = options.virtual_clock ? static_cast<LoopClock&>(virtual_clock) : real_clock;

@@ -248,23 +248,6 @@ InputVerdict Supervisor::check_inputs(const hal::HalDriver& hal, hal::HalStatus 
   return v;
 }
 
-Plan Supervisor::plan() const {
-  Plan p;
-  p.reseat = reseat_pending_;
-  p.reset = reset_pending_;
-  p.adapt = refill_left_ == 0 && !stale_ && blend_left_ == 0;
-  switch (state_) {
-    case State::running: p.drive = Drive::primary; break;
-    case State::tripped:
-    case State::fault: p.drive = reaction() == Reaction::fallback ? Drive::fallback : Drive::none; break;
-    default: p.drive = Drive::none; break;
-  }
-  // The fallback (a PI, a fixed law) runs as it is, its integrator included;
-  // the primary is not stepped, so its parameters are kept as they were.
-  if (p.drive == Drive::fallback) p.adapt = true;
-  return p;
-}
-
 void Supervisor::check_control(const control::ControlTelemetry& tm, double u_command,
                                const control::ConditionedOutput& cond, Drive drove) {
   const bool primary = drove == Drive::primary;
@@ -379,7 +362,7 @@ bool Supervisor::command(Command c) {
   return ok;
 }
 
-void Supervisor::condition(FaultClass c, bool holds, double value) {
+void Supervisor::condition_changed(FaultClass c, bool holds, double value) {
   const auto i = static_cast<std::size_t>(c);
   Detector& d = det_[i];
   const std::uint32_t b = bit(c);
@@ -431,7 +414,7 @@ void Supervisor::update_reaction() {
   reaction_ = worst;
 }
 
-void Supervisor::settle_state() {
+void Supervisor::settle_state_changed() {
   const bool in_loop = state_ == State::running || state_ == State::hold || state_ == State::tripped;
   if (latched_ && (in_loop || state_ == State::ready)) {
     const bool was_driving = state_ == State::running;

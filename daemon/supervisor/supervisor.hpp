@@ -69,7 +69,21 @@ class Supervisor {
 
   void begin_tick(std::int64_t k, double t_s, std::int64_t missed_deadlines);
   InputVerdict check_inputs(const hal::HalDriver& hal, hal::HalStatus read_status, bool transfer_failed);
-  Plan plan() const;
+  Plan plan() const {
+    Plan p;
+    p.reseat = reseat_pending_;
+    p.reset = reset_pending_;
+    p.adapt = refill_left_ == 0 && !stale_ && blend_left_ == 0;
+    if (state_ == State::running) {
+      p.drive = Drive::primary;
+    } else if ((state_ == State::tripped || state_ == State::fault) && reaction_ == Reaction::fallback) {
+      // The fallback (a PI, a fixed law) runs as it is, its integrator included;
+      // the primary is not stepped, so its parameters are kept as they were.
+      p.drive = Drive::fallback;
+      p.adapt = true;
+    }
+    return p;
+  }
   void reseated() { reseat_pending_ = reset_pending_ = false; }
   // u_command: the driving controller's command; cond: after the output chain.
   void check_control(const control::ControlTelemetry& tm, double u_command, const control::ConditionedOutput& cond,
@@ -103,10 +117,20 @@ class Supervisor {
     std::int64_t clear_run = 0;
   };
 
-  void condition(FaultClass c, bool holds, double value);  // one detector's verdict this tick
+  // One detector's verdict this tick. Inline: the common case (no fault,
+  // none active) is one test; the rest is condition_changed().
+  void condition(FaultClass c, bool holds, double value) {
+    const std::uint32_t b = bit(c);
+    if (holds || (active_ & b)) condition_changed(c, holds, value);
+  }
+  void condition_changed(FaultClass c, bool holds, double value);
   void raise(FaultClass c, double value);
   void clear(FaultClass c);
-  void settle_state();       // the state the active faults call for
+  // The state the active faults call for; nothing to do without a fault (inline).
+  void settle_state() {
+    if (active_ || state_ == State::tripped) settle_state_changed();
+  }
+  void settle_state_changed();
   void enter(State s);
   void reenter();            // back to a controller: re-seat, refill, blend
   Reaction reaction() const;  // the worst reaction among the active faults (cached)

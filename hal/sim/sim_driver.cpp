@@ -92,6 +92,7 @@ void SimDriver::sample() {
   const double y_true = plant_.output(params_);
   const double y_sensor = sensor_.measure(sensor_state_, sensor_transducer_.to_raw(y_true), white_, coloured_);
   const ActiveFaults f = faults_.active(tick_);
+  faults_now_ = f;
   RawSample s{y_sensor, SampleState::fresh};
   if (f.has(FaultKind::stuck)) {
     if (!stuck_latched_) stuck_hold_ = std::isnan(f.stuck_value) ? y_sensor : f.stuck_value;
@@ -142,7 +143,7 @@ bool SimDriver::acquire(double t_s, double, std::span<RawSample> samples) {
   }
   samples[kMeasurement] = have_new_sample_ ? pending_ : RawSample{pending_.raw, SampleState::none};
   have_new_sample_ = false;
-  const ActiveFaults f = faults_.active(tick_);
+  const ActiveFaults& f = faults_now_;  // this tick's, as sample() found them
   if (has_estop_) samples[kEstop] = RawSample{f.has(FaultKind::estop) ? 0.0 : 1.0, SampleState::fresh};
   if (f.stall_starts && !stall_done_for_tick_) {
     // The loop stalls here (a driver blocked in the kernel, a page fault

@@ -10,10 +10,14 @@ shift 3
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 "$cmracd" --config "$profile" "$@" --check-config >"$dir/resolved.yaml" || { echo "check-config failed"; exit 1; }
-"$cmracd" --config "$profile" "$@" --clock virtual --duration "$duration" --log "$dir/a.csv" >/dev/null ||
-  { echo "the profile did not run"; exit 1; }
-"$cmracd" --config "$dir/resolved.yaml" --clock virtual --duration "$duration" --log "$dir/b.csv" >/dev/null ||
-  { echo "the resolved profile did not run:"; cat "$dir/resolved.yaml"; exit 1; }
+# Exit 3 (the supervisor raised a fault, e.g. a seed-form law that fails as in
+# the thesis) is a run too: both must end the same way.
+"$cmracd" --config "$profile" "$@" --clock virtual --duration "$duration" --log "$dir/a.csv" >/dev/null
+code_a=$?
+[ "$code_a" -eq 0 ] || [ "$code_a" -eq 3 ] || { echo "the profile did not run (exit $code_a)"; exit 1; }
+"$cmracd" --config "$dir/resolved.yaml" --clock virtual --duration "$duration" --log "$dir/b.csv" >/dev/null
+code_b=$?
+[ "$code_b" -eq "$code_a" ] || { echo "the resolved profile exits $code_b, the profile $code_a:"; cat "$dir/resolved.yaml"; exit 1; }
 rows=$(wc -l <"$dir/a.csv")
 [ "$rows" -gt 10 ] || { echo "log too short ($rows lines)"; exit 1; }
 if ! cmp -s "$dir/a.csv" "$dir/b.csv"; then
