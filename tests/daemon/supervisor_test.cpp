@@ -23,6 +23,7 @@ class ScriptedDriver final : public hal::HalDriver {
   double raw[3] = {50.0, 1.0, 1500.0};
   hal::SampleState state[3] = {hal::SampleState::fresh, hal::SampleState::fresh, hal::SampleState::fresh};
   bool refuse_writes = false;
+  void link(hal::LinkState s) { set_link_state(s); }  // as a bus driver reports its error frames
 
  private:
   static std::vector<hal::InputChannelConfig> inputs() {
@@ -269,6 +270,29 @@ TEST(Supervisor, IdentifierGuardRefusingUpdatesTooLong) {
   // Seen at ticks 0, 20, ..., 80, each within the gap of the last: the run
   // has lasted 100 ticks at tick 99, which trips (the loop ran ticks 0..99).
   EXPECT_EQ(k, 100);
+}
+
+TEST(Supervisor, ABusOffOrDownLinkIsAHalFaultAndAWarningIsNot) {
+  Loop l;
+  l.tick();
+  l.hal.link(hal::LinkState::error_passive);  // degraded: the loop goes on
+  EXPECT_DOUBLE_EQ(l.tick(5.0), 5.0);
+  EXPECT_EQ(l.sup.active_faults(), 0u);
+  // Bus-off: nothing read, and the write did not reach the actuator either (latched).
+  l.hal.link(hal::LinkState::bus_off);
+  EXPECT_DOUBLE_EQ(l.tick(5.0), 0.0);
+  EXPECT_EQ(l.sup.active_faults(), bit(FaultClass::hal_read) | bit(FaultClass::hal_write));
+  EXPECT_EQ(l.sup.state(), State::fault);
+  l.hal.link(hal::LinkState::ok);  // a "restarted" error frame: the read clears, the write fault waits for the operator
+  for (std::int64_t i = 0; i < l.sup.clear_ticks(); ++i) l.tick(5.0);
+  EXPECT_EQ(l.sup.active_faults(), bit(FaultClass::hal_write));
+  EXPECT_TRUE(l.sup.command(Command::acknowledge));
+  EXPECT_TRUE(l.sup.command(Command::arm));
+  l.tick(5.0);
+  EXPECT_EQ(l.sup.state(), State::running);
+  l.hal.link(hal::LinkState::down);
+  l.tick(5.0);
+  EXPECT_TRUE(l.sup.active_faults() & bit(FaultClass::hal_read));
 }
 
 TEST(Supervisor, ARefusedWriteIsALatchedFault) {

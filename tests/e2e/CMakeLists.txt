@@ -66,7 +66,7 @@ add_test(NAME e2e.resolved.brake_chirp_rate_limit COMMAND ${roundtrip} $<TARGET_
 # measured RMS e_c 0.092 over 600 s; without the bootstrap its estimates froze
 # after the first update and the RMS was 0.43, so 0.2 tells the two apart.
 add_test(NAME e2e.air_heater_sim_riv_bootstrap COMMAND ${run} $<TARGET_FILE:cmracd> ${profiles}/air_heater_sim.yaml 600 2400 0.2
-         --set "controller.identifier={kind: riv, theta0: [0.9, 0.1, 0], p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]}, bootstrap_ls_updates: 20}")
+         --set "controller.identifier={kind: riv, theta0: [0.9, 0.1, 0], p0: {diagonal: [1.0e+6, 1.0e+6, 1.0e+6]}, bootstrap_ls_updates: 20}")
 
 # The hardware (SocketCAN) profiles: --check-config needs no bus and exits 0;
 # a run where the interface cannot be opened exits 1 (a runtime failure, not

@@ -235,7 +235,15 @@ TEST(FaultMatrix, LatchUpOfAWrongModelEndsInFaultWithinASecond) {
   const Outcome o = run(kBrake, {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]"}, 5);
   const std::size_t i = o.log.first_with(sup::FaultClass::control_latch);
   ASSERT_LT(i, o.log.rows.size());
-  EXPECT_LT(o.log.at(i, "t"), 1.0 + 0.2) << "the valve saturates within ~10 ms; 200 ticks to judge, and the 1 s budget";
+  // The latch-up begins where the valve sits at 10 V with the torque above the model
+  // by more than the detector's 5 % of 5000 Nm; the fault 200 ticks (0.2 s) later.
+  // The detector's stretch: the ticks before i with the valve saturated and the error above 250 Nm.
+  std::size_t latched_from = i;
+  while (latched_from > 0 && o.log.at(latched_from - 1, "saturated") == 1.0 && o.log.at(latched_from - 1, "e_c") > 250.0)
+    --latched_from;
+  ASSERT_LT(latched_from, i);
+  EXPECT_EQ(i - latched_from, 199u) << "the 200th tick of the stretch trips (t " << o.log.at(latched_from, "t") << ")";
+  EXPECT_LT(o.log.at(i, "t"), 1.2) << "the model goes wrong within the first second";
   expect_ramp_start_at(o.log, i, kBrakeSafe, kBrakeRange * 0.001);
   EXPECT_EQ(o.report().final_state, sup::State::fault);
   // Ramped to the safe value within the range / rate = 1 s, and held there.

@@ -15,8 +15,12 @@ case "$header" in
   t,r,ym,y,u,y_true,*) ;;
   *) echo "unexpected CSV header: $header"; exit 1 ;;
 esac
-rows=$(($(wc -l < "$work/log.csv") - 1))
-[ "$rows" -eq "$rows_expected" ] || { echo "CSV has $rows rows, expected $rows_expected"; exit 1; }
+# One row per logged tick, after the header, and last the orderly stop's row at the safe value.
+rows=$(($(wc -l < "$work/log.csv") - 2))
+[ "$rows" -eq "$rows_expected" ] || { echo "CSV has $rows tick rows, expected $rows_expected"; exit 1; }
+ucol=$(echo "$header" | tr ',' '\n' | grep -nx u | cut -d: -f1)
+last_u=$(tail -1 "$work/log.csv" | cut -d, -f"$ucol")
+awk -v u="$last_u" 'BEGIN { exit !(u + 0 == 0) }' || { echo "the stop's row has u = $last_u, not the safe 0"; exit 1; }
 fields=$(echo "$header" | tr ',' '\n' | wc -l)
 bad=$(awk -F, -v n="$fields" 'NR > 1 && NF != n' "$work/log.csv" | wc -l)
 [ "$bad" -eq 0 ] || { echo "$bad rows do not have $fields fields"; exit 1; }
