@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "config/exact_numbers.hpp"
+#include "config/quoted_text.hpp"
 
 namespace cmracd::config {
 
@@ -54,19 +55,6 @@ void write_response(std::ostream& os, const sup::Response& r) {
   os << "enabled: " << (r.enabled ? "true" : "false");
   if (!std::isnan(r.persistence_s)) os << ", persistence_s: " << r.persistence_s;
   os << ", latched: " << (r.latched ? "true" : "false") << ", reaction: " << sup::to_string(r.reaction);
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    if (c == '\n') {
-      q += "\\n";
-      continue;
-    }
-    q += c;
-  }
-  return q + "\"";
 }
 
 }  // namespace
@@ -217,12 +205,12 @@ std::string describe(const SupervisorSection& section) {
   line("hal_write", c.hal_write.response);
   if (!c.estop.channel.empty())
     line("estop", c.estop.response,
-         "channel: " + quoted(c.estop.channel) + ", active_low: " + (c.estop.active_low ? "true" : "false") + ", " +
+         "channel: " + quoted_text(c.estop.channel) + ", active_low: " + (c.estop.active_low ? "true" : "false") + ", " +
              num("threshold", c.estop.threshold));
   if (!c.plant_limits.empty()) {
     os << "  plant_limits:\n";
     for (const auto& l : c.plant_limits) {
-      os << "    - {channel: " << quoted(l.channel) << ", ";
+      os << "    - {channel: " << quoted_text(l.channel) << ", ";
       if (std::isfinite(l.min)) os << "min: " << l.min << ", ";
       if (std::isfinite(l.max)) os << "max: " << l.max << ", ";
       write_response(os, l.response);
@@ -230,7 +218,7 @@ std::string describe(const SupervisorSection& section) {
     }
   }
   if (!c.watchdog.channel.empty()) {
-    os << "  watchdog: {channel: " << quoted(c.watchdog.channel);
+    os << "  watchdog: {channel: " << quoted_text(c.watchdog.channel);
     if (!std::isnan(c.watchdog.toggle_period_s)) os << ", toggle_period_s: " << c.watchdog.toggle_period_s;
     os << ", low: " << c.watchdog.low << ", high: " << c.watchdog.high << "}\n";
   }
