@@ -37,7 +37,6 @@ int run(const cmracd::daemon::CommandLine& cli) {
   // Opened before the run: an unwritable path or one file for both fails now,
   // not after an hour on the bench; the summary file appears whole or not at all.
   daemon::OutputFiles outputs = daemon::open_output_files(cli.log_file, cli.summary_file);
-  daemon::StopSignals::install();
   daemon::ProfileRunOptions options;
   options.virtual_clock = cli.virtual_clock;
   options.duration_s = cli.duration_s;
@@ -77,6 +76,11 @@ int run(const cmracd::daemon::CommandLine& cli) {
 
 int main(int argc, char** argv) {
   using namespace cmracd;
+  // First of all: a stop signal during the start (loading, checking, opening
+  // the outputs) must not be lost nor kill the process; it stops the run
+  // before its first tick. Started in the background by a shell, SIGINT and
+  // SIGQUIT would otherwise still be ignored (POSIX, no job control).
+  daemon::StopSignals::install();
   try {
     const daemon::CommandLine cli = daemon::parse_command_line(argc, argv);
     if (cli.help) {

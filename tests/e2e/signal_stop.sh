@@ -17,6 +17,10 @@ for sig in TERM INT HUP QUIT USR1 USR2 PIPE ALRM XFSZ; do
   "$cmracd" --config "$profile" --clock real --duration 1000 --log "$log" --summary "$summary" \
     --set loop.period_s="$period" "$@" >"$work/$sig.out" 2>&1 &
   pid=$!
+  # Ready: the log's header is written once the outputs are open (the signal
+  # handlers are installed before that; a process not yet started would not
+  # hear the signal at all). Then WAIT_S of running.
+  for _ in $(seq 200); do [ -s "$log" ] && break; sleep 0.05; done
   sleep "$wait_s"
   sent=$(date +%s.%N)
   kill -s "$sig" "$pid"
