@@ -237,13 +237,12 @@ InputVerdict Supervisor::check_inputs(const hal::HalDriver& hal, hal::HalStatus 
 
   // Stale within its timeout: the loop goes on on the held value, adaptation
   // frozen; once fresh again the regressors refill before it resumes.
-  was_stale_ = stale_;
+  const bool was_stale = stale_;
   stale_ = stale;
-  if (was_stale_ && !stale_ && refill_left_ < refill_ticks_) refill_left_ = refill_ticks_;
+  if (was_stale && !stale_ && refill_left_ < refill_ticks_) refill_left_ = refill_ticks_;
   if (lost) rate_.forget();
   v.usable = (v.fresh || stale) && !(active_ & (bit(FaultClass::measurement_range) | bit(FaultClass::measurement_rate) |
                                                  bit(FaultClass::measurement_stuck)));
-  if (v.usable) last_y_ = v.y;
   settle_state();
   return v;
 }

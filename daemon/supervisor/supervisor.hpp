@@ -166,8 +166,7 @@ class Supervisor {
   std::int64_t k_ = 0;
   double t_s_ = 0.0;
   std::int64_t missed_total_ = 0;
-  bool stale_ = false, was_stale_ = false;
-  double last_y_ = 0.0;
+  bool stale_ = false;
   double last_u_drive_ = 0.0;  // the last applied value, for stuck detection
   // Re-entry.
   bool reseat_pending_ = false, reset_pending_ = false;

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "config/profile.hpp"
 #include "daemon/profile_run.hpp"
 #include "daemon/supervisor/fault_class.hpp"
@@ -84,7 +86,10 @@ Outcome run(const std::string& profile_file, std::vector<std::string> overrides,
   daemon::ProfileRunOptions options;
   options.virtual_clock = true;
   options.duration_s = duration_s;
-  options.log_file = ::testing::TempDir() + "cmracd_fault_matrix.csv";
+  // One file per test and process: ctest runs the matrix's tests in parallel.
+  options.log_file = ::testing::TempDir() + "cmracd_fault_matrix_" +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                     std::to_string(::getpid()) + ".csv";
   Outcome o{run.run(options), {}, {}};
   o.log = read_log(options.log_file);
   std::remove(options.log_file.c_str());
