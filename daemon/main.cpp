@@ -47,6 +47,8 @@ int run(const cmracd::daemon::CommandLine& cli) {
   const int signo = daemon::StopSignals::received();
   r.supervisor.ended_by = r.stopped_by_signal && signo ? daemon::StopSignals::name(signo) : "duration";
   r.supervisor.safe_state_confirmed = r.safe_state_confirmed;
+  if (r.stopped_by_signal && signo)
+    r.supervisor.stop_latency_s = 1e-9 * static_cast<double>(r.safe_written_at_ns - daemon::StopSignals::received_at_ns());
   r.extra.supervisor = &r.supervisor;
   r.extra.hal_counters = &r.hal_counters;
 

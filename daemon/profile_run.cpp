@@ -83,6 +83,7 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   result.stopped_by_signal = options.stop && options.stop->load();
   result.supervisor.final_state = pipeline.supervisor().state();  // what the run ended in, before the stop disarms
   result.stop_write = pipeline.stop(result.stats.next_tick, kStopLogWaitS);
+  result.safe_written_at_ns = pipeline.stop_written_at_ns();
   result.safe_state_confirmed = bench_.driver->deactivate();
   if (writer) {
     writer->stop();

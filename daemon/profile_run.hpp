@@ -42,6 +42,7 @@ struct ProfileRunResult {
   bool stopped_by_signal = false;       // options.stop was raised before the duration ended
   hal::HalStatus stop_write = hal::HalStatus::ok;  // the orderly stop's write of the safe value
   bool safe_state_confirmed = false;    // the driver confirmed the safe values at deactivate()
+  std::int64_t safe_written_at_ns = 0;  // monotonic_ns() when the orderly stop wrote the safe value
   hal::CounterList hal_counters;        // the driver's counters by name, at the end
   // Final state, faults per class, events. extra.supervisor is left null:
   // point it here (after any move of the result) to have it in the summary.

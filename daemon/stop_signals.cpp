@@ -1,5 +1,7 @@
 #include "daemon/stop_signals.hpp"
 
+#include "daemon/monotonic_ns.hpp"
+
 #include <csignal>
 #include <cstring>
 #include <pthread.h>
@@ -10,6 +12,7 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
+std::atomic<std::int64_t> g_received_ns{0};  // CLOCK_MONOTONIC of the first signal
 pthread_t g_loop_thread;
 
 // Blocked in worker threads: these are sent to the process, and must wake the loop.
@@ -19,7 +22,9 @@ constexpr int kOutputSignals[] = {SIGPIPE, SIGXFSZ};
 
 extern "C" void on_stop_signal(int signo) {
   int none = 0;
-  (void)g_signal.compare_exchange_strong(none, signo);  // the first one names the end
+  if (g_signal.compare_exchange_strong(none, signo)) {  // the first one names the end
+    g_received_ns.store(monotonic_ns());                 // async-signal-safe
+  }
   g_stop.store(true);
   // Caught in another thread (a failed write of the log writer): wake the
   // loop thread's sleep too (pthread_kill is async-signal-safe).
@@ -48,6 +53,7 @@ void StopSignals::install() {
 
 const std::atomic<bool>& StopSignals::flag() { return g_stop; }
 int StopSignals::received() { return g_signal.load(); }
+std::int64_t StopSignals::received_at_ns() { return g_received_ns.load(); }
 
 void StopSignals::block() {
   const sigset_t set = stop_set();

@@ -16,6 +16,7 @@
 // interrupt. PIPE and XFSZ are sent to the thread whose write failed (the
 // writer): its handler passes them on to the loop thread, to wake it.
 #include <atomic>
+#include <cstdint>
 
 namespace cmracd::daemon {
 
@@ -25,8 +26,10 @@ class StopSignals {
   static void install();
   // The flag the handlers raise; the loop and the clock watch it.
   static const std::atomic<bool>& flag();
-  // The signal that stopped the run, 0 if none.
+  // The signal that stopped the run, 0 if none, and when it arrived
+  // (monotonic_ns(), 0 if none): the stop's latency is measured from it.
   static int received();
+  static std::int64_t received_at_ns();
   // Blocks the stop signals in the calling thread (and the threads it creates
   // from now on); unblock() undoes it. Used around the start of worker threads.
   static void block();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "daemon/monotonic_ns.hpp"
 #include "hal/sim/sim_truth.hpp"
 
 namespace cmracd::daemon {
@@ -169,6 +170,7 @@ hal::HalStatus TickPipeline::stop(std::int64_t k, double log_wait_s) {
   hal_.set_output(config_.actuator_output, config_.safe_output);
   if (config_.watchdog_output) hal_.set_output(*config_.watchdog_output, supervisor_.watchdog_level());
   const hal::HalStatus ws = hal_.write(t, config_.period_s);
+  stop_written_at_ns_ = monotonic_ns();
   // The last row: what the loop left the actuator at, with y as last read.
   record(t, record_.r, record_.y, Commanded{kNaN, {}, supervisor::Drive::none}, false);
   record_.e_c = kNaN;

@@ -70,6 +70,8 @@ class TickPipeline {
   // ring: the loop is over, no deadline is left to protect). Returns the
   // write's status; the driver's deactivate() confirms delivery after it.
   hal::HalStatus stop(std::int64_t k, double log_wait_s);
+  // monotonic_ns() when stop() wrote the safe value; 0 before it.
+  std::int64_t stop_written_at_ns() const { return stop_written_at_ns_; }
 
   const RunSummary& summary() const { return summary_; }
   RunSummary& summary() { return summary_; }
@@ -97,6 +99,7 @@ class TickPipeline {
   SpscRing<TelemetryRecord>* log_;
   const hal::sim::SimTruth* truth_;
   supervisor::Supervisor supervisor_;
+  std::int64_t stop_written_at_ns_ = 0;
   control::Prefilter prefilter_;
   control::Prefilter::State prefilter_state_{};
   control::ReferenceProgramState program_state_{};

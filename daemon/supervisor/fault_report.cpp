@@ -64,7 +64,9 @@ std::string event_text(const Event& e) {
 }  // namespace
 
 std::string FaultReport::to_json() const {
-  std::string j = std::string("{\"ended_by\": \"") + ended_by + "\", \"safe_state_confirmed\": " +
+  std::string j = std::string("{\"ended_by\": \"") + ended_by + "\", \"stop_latency_ms\": " +
+                  (stop_latency_s >= 0 ? json_number(1e3 * stop_latency_s) : std::string("null")) +
+                  ", \"safe_state_confirmed\": " +
                   (safe_state_confirmed ? "true" : "false") + ", \"final_state\": \"" + to_string(final_state) +
                   "\", \"faults_raised\": " +
                   std::to_string(tally.total_raised()) + ", \"latched_faults\": " + std::to_string(tally.latched_raised) +
@@ -92,7 +94,9 @@ std::string FaultReport::to_json() const {
 }
 
 std::string FaultReport::to_text() const {
-  std::string t = std::string("ended by ") + ended_by + "; safe state " +
+  char latency[64] = "";
+  if (stop_latency_s >= 0) std::snprintf(latency, sizeof latency, " (safe %.1f ms after it)", 1e3 * stop_latency_s);
+  std::string t = std::string("ended by ") + ended_by + latency + "; safe state " +
                   (safe_state_confirmed ? "confirmed by the driver" : "NOT CONFIRMED by the driver") + "\n" +
                   "supervisor: ended in " + to_string(final_state) + ", " +
                   std::to_string(tally.total_raised()) + " faults raised (" + std::to_string(tally.latched_raised) +

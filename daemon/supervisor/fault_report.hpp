@@ -21,6 +21,9 @@ struct FaultReport {
   // How the run ended: "duration" (it ran its time) or the signal's name.
   std::string ended_by = "duration";
   bool safe_state_confirmed = false;  // the driver confirmed the safe value at the stop
+  // Stopped by a signal: from its arrival to the write of the safe value (the
+  // stop's own latency, without the log's flush and the process's exit); < 0 if not.
+  double stop_latency_s = -1.0;
 
   // A run with any fault raised, or ending in FAULT, went wrong (exit code 3).
   bool went_wrong() const { return tally.total_raised() > 0 || final_state == State::fault; }
