@@ -37,6 +37,33 @@ enum ControlFlag : std::uint32_t {
   kInputRejected = 1u << 7,     // y, r or u_applied not finite: tick ignored, state held, last command repeated
 };
 
+// CMRAC's indirect (certainty-equivalence) step this tick: taken, skipped and
+// why, or not due (no update this tick, or no indirect step in this law). The
+// run summary counts them (issue 10: a step skipped on every tick was silent).
+enum class IndirectStep : std::uint8_t {
+  not_due = 0,          // no adaptation update this tick, frozen, or not a CMRAC
+  taken,                // the step was applied
+  skipped_warmup,       // the identifier has not yet made enough updates
+  skipped_untrusted,    // the identifier's trust measure is below its threshold (ident/)
+  skipped_at_bound,     // an estimate sits on the admissible set's boundary
+  skipped_outside,      // the certainty-equivalence parameters contradict the known bounds
+  skipped_nonfinite,    // the estimates or the step are not finite (e.g. k^_p = 0)
+};
+inline constexpr int kIndirectStepKinds = 7;
+
+inline const char* to_string(IndirectStep s) {
+  switch (s) {
+    case IndirectStep::not_due: return "not_due";
+    case IndirectStep::taken: return "taken";
+    case IndirectStep::skipped_warmup: return "skipped_warmup";
+    case IndirectStep::skipped_untrusted: return "skipped_untrusted";
+    case IndirectStep::skipped_at_bound: return "skipped_at_bound";
+    case IndirectStep::skipped_outside: return "skipped_outside";
+    case IndirectStep::skipped_nonfinite: return "skipped_nonfinite";
+  }
+  return "?";
+}
+
 inline constexpr int kMaxTelemetryParameters = 6;
 
 // A fixed-size snapshot of one tick for telemetry: no allocation, copyable.
@@ -53,6 +80,7 @@ struct ControlTelemetry {
   std::uint8_t n_estimates = 0;
   std::uint8_t n_closed_loop_errors = 0;
   std::uint32_t flags = 0;
+  IndirectStep indirect = IndirectStep::not_due;  // set by CMRAC laws on each update tick
 };
 
 }  // namespace cmracd::control
