@@ -70,10 +70,26 @@ controller:
     kind: rls
     forgetting: directional
     lambda: 0.95              # per 20-ms adaptation block: memory ~0.4 s
-    # The nominal per-unit ARX model [-a_p1, -a_p2, k_p, k_p b_p0] (B / 500 over 0-5000 Nm, 0-10 V).
-    theta0: [1.699, -0.6996, 0.003194, -0.002584]
+    # theta0, p0: identified, not the sim's true model (issue 10, item 7; docs/identification.md,
+    # "Commissioning a profile's prior"); regenerate with scripts/identify.sh profile-prior.
+    # [-a_p1, -a_p2, k_p, k_p b_p0] per unit over 0-5000 Nm, 0-10 V. The block means lose the
+    # fast pole's detail (0.730 here, the sim's is 0.700): a start 4 % off that the identifier corrects.
+    # s_e = 3e-4 is the loop's update noise (~3 sigma_v / M, sigma_v = 0.2 % FS, M = 20), not the
+    # record's: that quiet record would give a prior 5e4 times looser. --pole-sigma 3e-5, not the
+    # tool's 0.01: with this identifier a looser pole prior lets the gain doubling be absorbed by
+    # the poles (measured from 40 s of the doubling, true RMS error: 1.45 Nm here, 4.8 at 1e-4,
+    # 19 at 1e-3, 27 at 0.01; docs/identification.md).
+    # From data/water_brake_prbs.csv by
+    #   cmracd-ident --profile-prior --output-range 0,5000 --input-range 0,10 --decimation 20 --equation-noise-sigma 3e-4 --pole-sigma 3e-5 data/water_brake_prbs.csv
+    # Batch LS on 399 means of 20 ticks (8000 samples), per unit y / 5000, u / 10: poles 0.9980047226, 0.7296464741, DC gain 1.016122885 (per unit); residual of one update 1.264052478e-06.
+    # sd from the data: 0.004922391382, 0.004912094984, 1.177236575e-05, 1.241366199e-05; floor (docs/identification.md): gain x(1 +- 1), each pole +- 3e-05.
+    # P0 = (C_data + C_floor) / s_e^2, s_e = 0.0003 (given).
+    theta0: [1.727651197, -0.728190627, 0.003160264059, -0.002612136594]
     p0:
-      structured_prior: {equation_noise_sigma: 3.0e-4}   # ~3 sigma_v / M, sigma_v = 0.2 % FS, M = 20
+      matrix: [269.2415215, -268.67564, -0.2510020518, -0.3213465465,
+               -268.67564, 268.1116967, 0.2504734558, 0.3206484349,
+               -0.2510020518, 0.2504734558, 110.9711947, -91.72368477,
+               -0.3213465465, 0.3206484349, -91.72368477, 75.81568547]
   robust:
     gamma: 0.4
     rho_min: 0.05

@@ -32,3 +32,22 @@ add_test(NAME tools.ident_demo.malformed_file
 add_test(NAME tools.ident_demo.batch_only_orders
   COMMAND ${CMAKE_COMMAND} -DEXPECT_CODE=0 "-DEXPECT_OUTPUT=na=3, nb=2, nk=1 is batch-only"
           "-DCOMMAND=${demo};--na;3;${data}" -P ${expect_exit})
+
+# The shipped water-brake profiles' identifier prior against `cmracd-ident
+# --profile-prior` on the shipped data (profile_prior_test.cpp).
+find_package(yaml-cpp REQUIRED)
+cmracd_add_test(tools_profile_prior_tests
+  SOURCES profile_prior_test.cpp
+  LIBS cmracd_ident_tool yaml-cpp)
+target_compile_definitions(tools_profile_prior_tests PRIVATE CMRACD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME tools.ident_demo.profile_prior_needs_ranges
+  COMMAND ${CMAKE_COMMAND} -DEXPECT_CODE=2 "-DEXPECT_OUTPUT=--profile-prior needs --output-range and --input-range"
+          "-DCOMMAND=${demo};--profile-prior;${data}" -P ${expect_exit})
+add_test(NAME tools.ident_demo.profile_prior_malformed_file
+  COMMAND ${CMAKE_COMMAND} -DEXPECT_CODE=2 "-DEXPECT_OUTPUT=malformed.csv:4: field 'u' \\(column 2\\) is not a finite number"
+          "-DCOMMAND=${demo};--profile-prior;--output-range;0,5000;--input-range;0,10;${CMAKE_CURRENT_SOURCE_DIR}/malformed.csv"
+          -P ${expect_exit})
+add_test(NAME tools.ident_demo.profile_prior_bundled_file
+  COMMAND ${CMAKE_COMMAND} -DEXPECT_CODE=0 "-DEXPECT_OUTPUT=      matrix: \\["
+          "-DCOMMAND=${demo};--profile-prior;--output-range;0,5000;--input-range;0,10;--decimation;20;${data}"
+          -P ${expect_exit})

@@ -6,6 +6,7 @@
 
 #include "ident/arx_orders.hpp"
 #include "tools/ident_demo/csv_series.hpp"
+#include "tools/ident_demo/profile_prior.hpp"
 
 namespace cmracd::tools {
 
@@ -19,6 +20,11 @@ struct DemoOptions {
   int iv_iterations = 1;  // batch IV solves; 1 = the classical two-step IV
   CsvColumnNames columns;
   bool help = false;
+  // --profile-prior: print the robust CMRAC-2 identifier's theta0 and p0 as
+  // profile YAML instead of the comparison (profile_prior.hpp).
+  bool profile_prior = false;
+  bool ranges_given = false;  // --output-range and --input-range both given
+  PriorOptions prior;
 };
 
 // Bad arguments: the caller prints the message and exits 2.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "tools/ident_demo/demo_options.hpp"
 #include "tools/ident_demo/model_printing.hpp"
 #include "tools/ident_demo/online_estimates.hpp"
+#include "tools/ident_demo/profile_prior.hpp"
 
 namespace {
 
@@ -70,6 +72,18 @@ void print_online(std::ostream& out, const tools::OnlineRun& run, const ident::A
   }
 }
 
+// --profile-prior: only the YAML (and its comments) on stdout, so that it can
+// be pasted into a profile, or compared with one (tests/tools).
+int run_profile_prior(const tools::DemoOptions& o, const std::string& command) {
+  const tools::CsvSeries s = tools::read_csv_series(o.input, o.columns);
+  std::ostringstream warnings;
+  sample_time(s, warnings);
+  std::cerr << warnings.str();
+  const tools::ProfilePrior p = tools::identify_profile_prior(s.t, s.u, s.y, o.prior);
+  std::cout << tools::format_profile_prior(p, o.prior, s.source, command);
+  return 0;
+}
+
 int run(const tools::DemoOptions& o) {
   const tools::CsvSeries s = tools::read_csv_series(o.input, o.columns);
   std::cout << "Data set " << s.source << ": " << s.t.size() << " samples, t = " << fmt("%.6g", s.t.front())
@@ -119,8 +133,10 @@ int main(int argc, char** argv) {
     std::cerr << "cmracd-ident: " << e.what() << "\n";
     return kExitBadInput;
   }
+  std::string command = "cmracd-ident";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   try {
-    return run(options);
+    return options.profile_prior ? run_profile_prior(options, command) : run(options);
   } catch (const tools::CsvError& e) {
     std::cerr << "cmracd-ident: " << e.what() << "\n";
     return kExitBadInput;
