@@ -20,11 +20,12 @@ build=build/release
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 
 # The excitation (see docs/identification.md, "Commissioning a profile's prior"):
-# water_brake_sim.yaml with its CMRAC replaced by a PI from the trial grid
-# (kp 0.005 V/Nm, Ti 0.05 s: slow enough not to need the model) and the
-# staircase by a PRBS 1500 +- 500 Nm held 0.2 s, no prefilter, 20 s at 1 ms.
-# Inside the brake's range (0-5000 Nm, valve 0-10 V) with margin: the
-# valve sits near 3 V. The virtual clock and seed 1 make it reproducible.
+# water_brake_sim.yaml with its CMRAC replaced by the slowest PI of the trial
+# grid (kp 0.0025 V/Nm, Ti 0.05 s: it needs no model) and the staircase by a
+# PRBS set-point 1500 +- 250 Nm held 0.2 s, no prefilter, 20 s at 1 ms.
+# Measured after the first second (the empty brake's start): torque 1056-1938 Nm,
+# valve 0-5.7 V, at its 0 V stop on 1 tick of 19001; at +- 500 Nm or kp 0.005
+# the valve hit its stops on 4-29 % of the ticks. The virtual clock and seed 1 make it reproducible.
 record_sim() {
   local out=${1:-out/water_brake_sim_pi.csv}
   mkdir -p "$(dirname "$out")"
@@ -32,15 +33,15 @@ record_sim() {
   local log
   log=$(mktemp)
   "$build/daemon/cmracd" --config config/profiles/water_brake_sim.yaml --clock virtual --duration 20 --log "$log" \
-    --set 'controller={type: pi, kp: 0.005, ki_per_s: 0.1, tracking_time_s: 0.05,
+    --set 'controller={type: pi, kp: 0.0025, ki_per_s: 0.05, tracking_time_s: 0.05,
                        reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}}' \
-    --set 'reference={program: {kind: prbs, offset: 1500, amplitude: 500, hold_s: 0.2, seed: 1},
+    --set 'reference={program: {kind: prbs, offset: 1500, amplitude: 250, hold_s: 0.2, seed: 1},
                       prefilter_time_constant_s: 0}' \
     --set log.decimation=1 >/dev/null
   # Only t, u, y (found by name): what the identifier may see, and small.
   {
-    echo "# The daemon's run of the simulated water brake (scripts/identify.sh record-sim): PI kp 0.005, Ti 0.05 s,"
-    echo "# set-point PRBS 1500 +- 500 Nm held 0.2 s, 20 s at 1 ms, sim seed 1; columns t (s), u (valve V, applied), y (Nm)"
+    echo "# The daemon's run of the simulated water brake (scripts/identify.sh record-sim): PI kp 0.0025, Ti 0.05 s,"
+    echo "# set-point PRBS 1500 +- 250 Nm held 0.2 s, 20 s at 1 ms, sim seed 1; columns t (s), u (valve V, applied), y (Nm)"
     awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; print "t,u,y"; next }
              /^#/ { next }
              { print $c["t"] "," $c["u"] "," $c["y"] }' "$log"

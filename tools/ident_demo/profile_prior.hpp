@@ -21,9 +21,11 @@
 // the profile will meet (another day, another brake, a gain that changes by
 // x2 in a run), and a prior that tight is what latched the valve in issue 10.
 // The floor is the mobility the identifier must keep: s_g = 1 (a gain x2 is
-// one sigma, x0.5 half of one) and s_p = 0.01 per pole (a 1 % pole move is one
-// sigma, 3 % three). The sum, not a max, keeps P0 positive definite and
-// leaves the data's correlations in place.
+// one sigma, x0.5 half of one) and by default s_p = 0.01 per pole (a 1 % pole
+// move is one sigma, 3 % three). The sum, not a max, keeps P0 positive
+// definite and leaves the data's correlations in place. The water brake
+// cannot use that s_p yet: its RLS then explains a gain doubling by the poles
+// (measured in docs/identification.md); its profiles pass --pole-sigma 3e-5.
 #include <string>
 #include <vector>
 
