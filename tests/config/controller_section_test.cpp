@@ -117,8 +117,8 @@ TEST(ControllerSection, WaterBrakeProfileIsTheTunedCmrac) {
   EXPECT_EQ(c->identifier.kind, control::IdentifierKind::rls);
   EXPECT_EQ(c->identifier.rls.forgetting, ident::Forgetting::directional);
   EXPECT_DOUBLE_EQ(c->identifier.rls.lambda, 0.95);
-  EXPECT_TRUE(c->identifier.rls.theta0.isApprox(want.identifier.rls.theta0, 1e-12));
-  EXPECT_TRUE(c->identifier.rls.p0.isApprox(want.identifier.rls.p0, 1e-9));
+  // theta0 and p0 are identified from data/water_brake_prbs.csv, not the tuned
+  // configuration's true model (issue 10): tests/tools/profile_prior_test.cpp checks them.
   EXPECT_TRUE(c->start_at_certainty_equivalence);
   EXPECT_DOUBLE_EQ(c->robust.gamma, 0.4);
   EXPECT_DOUBLE_EQ(c->robust.rho_min, 0.05);
@@ -128,9 +128,10 @@ TEST(ControllerSection, WaterBrakeProfileIsTheTunedCmrac) {
   EXPECT_EQ(c->robust.adaptation_decimation, 20);
   EXPECT_EQ(c->robust.leakage.kind, control::LeakageKind::none);
   EXPECT_DOUBLE_EQ(c->gamma_indirect, 0.05);
-  // The law starts at the same theta as the tuned test configuration.
-  const control::CmracSecondOrder<false> got(*c), tuned(want);
-  EXPECT_TRUE(got.initial_theta().isApprox(tuned.initial_theta(), 1e-9));
+  // The law builds: the certainty-equivalence start of the identified model lies
+  // inside robust.bounds (the constructor checks it).
+  const control::CmracSecondOrder<false> got(*c);
+  EXPECT_TRUE(got.initial_theta().allFinite());
   EXPECT_NE(describe(p).find("type: cmrac"), std::string::npos);
 }
 
