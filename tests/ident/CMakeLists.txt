@@ -9,6 +9,7 @@ cmracd_add_test(ident_online_tests
     identifier_tracking_test.cpp
     identifier_excitation_test.cpp
     identifier_allocation_test.cpp
+    admissible_set_test.cpp
   LIBS cmracd_ident cmracd_allocation_counter)
 
 cmracd_add_test(ident_batch_tests
@@ -16,3 +17,4 @@ cmracd_add_test(ident_batch_tests
     batch_arx_test.cpp
     batch_iv_test.cpp
   LIBS cmracd_ident)
+
