@@ -61,25 +61,21 @@ CmracSecondOrder<HasOffset>::CmracSecondOrder(const Config& config)
   if (config_.form == AdaptationForm::robust && !config_.robust.box.contains(theta_init_))
     throw std::invalid_argument(kWho + ": the initial theta (theta0 or the certainty-equivalence theta) must lie " +
                                 "inside robust.box");
-  // Leakage towards the start (the default): the initial theta is what the profile vouches for.
-  if (config_.robust.leakage_towards_start) config_.robust.leakage.prior = theta_init_;
 }
 
 template <bool HasOffset>
 typename CmracSecondOrder<HasOffset>::State CmracSecondOrder<HasOffset>::initial_state(double y0, double u0,
-                                                                                         double) const {
+                                                                                         double r0) const {
   State s;
   s.theta = theta_init_;
-  const double y = units_.y_in(y0), u = units_.u_in(u0);
-  s.signals = signals_.steady_state(y, u);  // y_m(0) = y0: bumpless (docs section 4)
+  const double y = units_.y_in(y0), u = units_.u_in(u0), r = units_.y_in(r0);
+  s.signals = signals_.steady_state(y, u, r);
   s.identifier = identifier_.initial_state(y, u);
-  // Instrument history in equilibrium too: external instruments are (y_m, r), with
-  // the reference the model's past was fed (y0 / W_m(1)).
+  // Instrument history in equilibrium too: external instruments are (y_m, r).
   const typename Identifier::Instruments::Regressor instrument_regressor(config_.identifier.nk);
   const bool external = config_.identifier.instruments.source == ident::InstrumentSource::external;
   s.identifier.instruments.history =
-      external ? instrument_regressor.steady_history(Signals::y_m(s.signals), s.signals.varpi_prev(0))
-               : instrument_regressor.steady_history(y, u);
+      external ? instrument_regressor.steady_history(Signals::y_m(s.signals), r) : instrument_regressor.steady_history(y, u);
   const auto p = plant_from_estimate<HasOffset>(identifier_.theta(s.identifier));
   s.rho = p.k_p / config_.reference_model.k_m;
   s.e_cl = closed_loop_errors<HasOffset>(s.theta, p, config_.reference_model);
@@ -112,7 +108,6 @@ double CmracSecondOrder<HasOffset>::step_seed(State& s, const ControlInput& in) 
   const double ym = Signals::y_m(s.signals);
   const double e_c = in.y - ym;  // (2.30)
   std::uint32_t flags = 0;
-  s.telemetry.indirect = IndirectStep::not_due;
   if (!in.adaptation_enabled) {
     flags |= kFrozenExternal;
   } else {
@@ -126,7 +121,6 @@ double CmracSecondOrder<HasOffset>::step_seed(State& s, const ControlInput& in) 
     s.n_i = seed_n_i(p.b_p0 - m.b_m0, zeta, Signals::u_f(s.signals));
     const bool usable = s.e_cl.allFinite();
     if (!usable) flags |= kIndirectSkipped;  // k^_p = 0: b^_p0 undefined, the e_cl terms are dropped
-    s.telemetry.indirect = usable ? IndirectStep::taken : IndirectStep::skipped_nonfinite;
     const Theta theta_before = s.theta;
     flags |= seed_cmrac_step(config_.seed, config_.k_p_sign, m.k_m, e_c, zeta, usable ? s.e_cl : Theta::Zero().eval(),
                              s.theta);
@@ -158,7 +152,6 @@ double CmracSecondOrder<HasOffset>::step_robust(State& s, const ControlInput& in
   s.regression.add(identifier_.phi(s.identifier), identifier_.instrument(s.identifier), y);
   s.block.add(y - ym, signals_.zeta(s.signals), Signals::u_f(s.signals), in.actuator_limited_prev,
               !in.adaptation_enabled);
-  s.telemetry.indirect = IndirectStep::not_due;
   if (s.block.count >= rc.adaptation_decimation) flags |= robust_update(s);
   const double u = s.theta.dot(varpi);
   Signals::store(s.signals, varpi, y);
@@ -167,84 +160,55 @@ double CmracSecondOrder<HasOffset>::step_robust(State& s, const ControlInput& in
 }
 
 // Once per block: identifier on the averaged regression, then direct + indirect steps.
-// What may run (one rule with the first order, docs section 4 "Scopes"):
-//   identifier        always: it is told the applied u, so saturation and an operator
-//                     freeze do not make its data wrong (issue 10: a wrong model must
-//                     not be frozen in exactly when the loop is in trouble);
-//   direct step       not while limited (freeze_on_saturation: the limiter's share of
-//                     eps would wind theta up), in the dead zone, frozen or with lost excitation;
-//   indirect step     whenever indirect_gate() allows it, also while limited and in the
-//                     dead zone; not while frozen or with lost excitation.
 template <bool HasOffset>
 std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
   const auto& rc = config_.robust;
   const auto& m = config_.reference_model;
   std::uint32_t flags = 0;
   const double inv = 1.0 / s.block.count;
-  const ident::UpdateResult res = identifier_.update_regression(s.identifier, s.regression.phi * inv,
-                                                                s.regression.v * inv, s.regression.y * inv);
-  if (res.status != ident::UpdateStatus::applied) flags |= kIdentifierSkipped;
-  if (std::isfinite(res.prediction_error)) s.e_i = -res.prediction_error;
-  // The admissible set of the estimates (to be replaced by the identifier's own projection).
-  const bool at_bound = project_estimate(s);
-  if (at_bound) flags |= kProjected;
+  if (s.block.held) {
+    flags |= kFrozenExternal;
+  } else {
+    const ident::UpdateResult res = identifier_.update_regression(s.identifier, s.regression.phi * inv,
+                                                                  s.regression.v * inv, s.regression.y * inv);
+    if (res.status != ident::UpdateStatus::applied) flags |= kIdentifierSkipped;
+    if (std::isfinite(res.prediction_error)) s.e_i = -res.prediction_error;
+  }
+  flags |= project_estimate(s);
   const auto p = plant_from_estimate<HasOffset>(identifier_.theta(s.identifier));
   s.rho = p.k_p / m.k_m;  // within sgn * [rho_min, rho_max] after the projection
   s.e_cl = closed_loop_errors<HasOffset>(s.theta, p, m);
   const Theta z = s.block.zeta * inv;
   const AugmentedError a = augmented_error(s.block.e * inv, z, s.block.u_f * inv, s.theta, s.rho);
   s.eps = a.eps;
-  const bool held = s.block.held, limited = s.block.limited;
-  const bool excitation_lost = config_.freeze_on_lost_excitation && identifier_.excitation_lost(s.identifier);
-  s.block.reset();
-  s.regression.reset();
-  if (held || excitation_lost) {
-    flags |= held ? kFrozenExternal : kFrozenExcitation;
-    return flags;  // telemetry.indirect stays not_due
-  }
-  if (limited && rc.freeze_on_saturation) {
+  if (s.block.held) {
+    // flagged above
+  } else if (s.block.limited && rc.freeze_on_saturation) {
     flags |= kFrozenSaturation;
+  } else if (config_.freeze_on_lost_excitation && identifier_.excitation_lost(s.identifier)) {
+    flags |= kFrozenExcitation;
   } else {
     flags |= direct_step(rc, rho_sign_, a, z, s.theta);
+    // The indirect step descends from where the direct step left theta.
+    const Theta e_cl = closed_loop_errors<HasOffset>(s.theta, p, m);
+    const Theta grad = closed_loop_error_gradient<HasOffset>(p, m);
+    if (e_cl.allFinite() && grad.allFinite() && (grad.array() != 0.0).all()) {
+      indirect_step(config_.gamma_indirect, e_cl, grad, s.theta);
+    } else {
+      flags |= kIndirectSkipped;
+    }
+    if (rc.box.project(s.theta)) flags |= kProjected;
+    ++s.updates;
   }
-  // The indirect step descends from where the direct step left theta.
-  const IndirectStep gate = indirect_gate(s, p, at_bound);
-  s.telemetry.indirect = gate;
-  if (gate == IndirectStep::taken) {
-    indirect_step(config_.gamma_indirect, closed_loop_errors<HasOffset>(s.theta, p, m),
-                  closed_loop_error_gradient<HasOffset>(p, m), s.theta);
-  } else {
-    flags |= kIndirectSkipped;
-  }
-  if (rc.box.project(s.theta)) flags |= kProjected;
-  ++s.updates;
+  s.block.reset();
+  s.regression.reset();
   return flags;
 }
 
-// Whether the certainty-equivalence pull may act on this update (the first order's
-// rule, control/cmrac_first_order.cpp usable()): not from an estimate held on the
-// boundary of its admissible set (the data then say something the set forbids, and
-// the step would pull theta to the bound's theta*: issue 10, first order), not
-// towards a theta* outside the box, not on non-finite values. The identifier's trust
-// measure belongs here as one more reason (IndirectStep::skipped_untrusted).
+// k^_p onto sgn(k_p) |k_m| [rho_min, rho_max] (away from zero, on its known side) and
+// |b^_p0| <= b_p0_max < 1, so that the cancelled zero is stable (spec: needs |b_p0| < 1).
 template <bool HasOffset>
-IndirectStep CmracSecondOrder<HasOffset>::indirect_gate(const State& s, const ident::SecondOrderPlant& p,
-                                                        bool at_bound) const {
-  const auto& m = config_.reference_model;
-  const Theta grad = closed_loop_error_gradient<HasOffset>(p, m);
-  if (!s.theta.allFinite() || !grad.allFinite() || !(grad.array() != 0.0).all()) return IndirectStep::skipped_nonfinite;
-  const Theta ce = matching_theta<HasOffset>(p, m);
-  if (!ce.allFinite()) return IndirectStep::skipped_nonfinite;
-  if (at_bound) return IndirectStep::skipped_at_bound;
-  if (!config_.robust.box.contains(ce)) return IndirectStep::skipped_outside;
-  return IndirectStep::taken;
-}
-
-// The admissible set of the estimates: k^_p onto sgn(k_p) |k_m| [rho_min, rho_max]
-// (away from zero, on its known side) and |b^_p0| <= b_p0_max < 1, so that the
-// cancelled zero is stable (spec: needs |b_p0| < 1). True if an estimate was moved.
-template <bool HasOffset>
-bool CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
+std::uint32_t CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
   const auto& rc = config_.robust;
   Theta& x = identifier_.theta(s.identifier);
   const double km = std::fabs(config_.reference_model.k_m);
@@ -263,7 +227,7 @@ bool CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
     x(3) = std::isfinite(x(3)) ? std::copysign(bound, x(3)) : 0.0;
     moved = true;
   }
-  return moved;
+  return moved ? kProjected : 0u;
 }
 
 template <bool HasOffset>

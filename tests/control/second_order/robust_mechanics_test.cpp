@@ -108,7 +108,6 @@ TEST(SecondOrderRobustLaw, SigmaLeakagePullsTowardsThePrior) {
   cfg.robust.leakage.kind = LeakageKind::sigma;
   cfg.robust.leakage.rate = 0.1;
   cfg.robust.leakage.prior = Theta::Zero();
-  cfg.robust.leakage_towards_start = false;  // the default replaces the prior by theta0
   const MracSecondOrder<false> c(cfg);
   auto s = c.initial_state(0.5, 0.4, 0.5);
   c.step(s, {0.5, 0.6, 0.4, false, true});
@@ -152,9 +151,7 @@ TEST(SecondOrderCmracRobust, IndirectStepWithUnitGainJumpsToCertaintyEquivalence
   EXPECT_NEAR(s.telemetry.closed_loop_errors[kThetaK], test::seed_water_brake_per_unit().b1 * 0.3, 1e-7);
 }
 
-// Operator freeze: both steps held; the identifier keeps learning, since it is told
-// the applied u (the first order's rule, docs/control_second_order.md section 4).
-TEST(SecondOrderCmracRobust, FreezesOnLostExcitationAndOnOperatorFreezeWhileTheIdentifierLearns) {
+TEST(SecondOrderCmracRobust, FreezesOnLostExcitationAndHoldsEstimatesOnOperatorFreeze) {
   auto cfg = exact_cmrac();
   cfg.identifier.min_excitation_ratio = 0.99;  // a constant regressor never reaches it
   cfg.identifier.rls.excitation.eval_every = 1;
@@ -169,7 +166,7 @@ TEST(SecondOrderCmracRobust, FreezesOnLostExcitationAndOnOperatorFreezeWhileTheI
   s = held.initial_state(y0, u0, y0);
   const auto x0 = held.identifier().theta(s.identifier);
   held.step(s, {y0, y0 + 50.0, u0, false, false});
-  EXPECT_NE(held.identifier().theta(s.identifier), x0);
+  EXPECT_EQ(held.identifier().theta(s.identifier), x0);
   EXPECT_EQ(s.theta, exact_cmrac().theta0);
   EXPECT_TRUE(s.telemetry.flags & kFrozenExternal);
 }
