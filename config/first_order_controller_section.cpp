@@ -114,7 +114,7 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
           b->fail("upper", "upper[1] (k) must be < 0: sgn(k*) = sgn(b_m) sgn(b_p) = -1 is known");
         b->finish();
       }
-      law.leakage = parse_leakage<n>(*r, law.leakage);  // default: the law's (e-modification on)
+      law.leakage = parse_leakage<n>(*r);
       law.dead_zone = parse_dead_zone(*r);
       const std::string sat =
           r->choice_or("saturation", "freeze", {"freeze", "freeze_unless_sign_certain", "adapt"});

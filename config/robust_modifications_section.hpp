@@ -24,13 +24,12 @@ inline const char* to_string(control::LeakageKind k) {
   return "?";
 }
 
-// `robust` is the robust: section; `fallback` when `leakage` is absent (the
-// first order's default is leakage on, the second order's none).
+// `robust` is the robust: section; the defaults (no leakage) when `leakage` is absent.
 template <int N>
-control::Leakage<N> parse_leakage(const YamlSection& robust, const control::Leakage<N>& fallback) {
+control::Leakage<N> parse_leakage(const YamlSection& robust) {
   control::Leakage<N> leakage;
   const auto l = robust.section_if("leakage");
-  if (!l) return fallback;
+  if (!l) return leakage;
   const std::string kind = l->choice("kind", {"none", "sigma", "e_modification"});
   leakage.kind = kind == "sigma"            ? control::LeakageKind::sigma
                  : kind == "e_modification" ? control::LeakageKind::e_modification
@@ -43,12 +42,6 @@ control::Leakage<N> parse_leakage(const YamlSection& robust, const control::Leak
   }
   l->finish();
   return leakage;
-}
-
-// No leakage when `leakage` is absent.
-template <int N>
-control::Leakage<N> parse_leakage(const YamlSection& robust) {
-  return parse_leakage<N>(robust, control::Leakage<N>{});
 }
 
 inline control::DeadZone parse_dead_zone(const YamlSection& robust) {

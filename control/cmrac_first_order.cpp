@@ -30,17 +30,15 @@ typename CmracFirstOrder<HasOffset>::Identifier::Config CmracFirstOrder<HasOffse
     const Config& c, const FirstOrderUnits<HasOffset>& u) {
   typename Identifier::Config ic = c.identifier;
   if (c.law.form == AdaptationForm::seed) return ic;  // raw units
-  // The same estimator in per-unit coordinates: an affine map of the estimate,
-  // and P0 -> S_y^2 J P0 J^T (first_order_units.hpp: the per-unit prediction
-  // error is the engineering one over S_y). RIV: the same map, because step()
-  // maps its instruments like the regressor entries they stand in for.
+  // The same estimator in per-unit coordinates: an affine map of the
+  // estimate, and P transformed as the covariance of that map (J P J^T).
   const auto symmetric = [](const typename FirstOrderUnits<HasOffset>::Jacobian& p) {
     return typename FirstOrderUnits<HasOffset>::Jacobian(0.5 * (p + p.transpose()));
   };
   ic.rls.theta0 = u.arx_to_law(ic.rls.theta0);
   ic.rls.p0 = symmetric(u.covariance_to_law(ic.rls.p0));
   ic.riv.theta0 = u.arx_to_law(ic.riv.theta0);
-  ic.riv.p0 = symmetric(u.covariance_to_law(ic.riv.p0));
+  ic.riv.p0 = u.covariance_to_law(ic.riv.p0);
   ic.sl.theta0 = u.arx_to_law(ic.sl.theta0);
   return ic;
 }
@@ -126,42 +124,22 @@ bool CmracFirstOrder<HasOffset>::project_gain_estimate(State& s) const {
 }
 
 template <bool HasOffset>
-IndirectStep CmracFirstOrder<HasOffset>::admissible(const Params& arx, bool b_at_bound) const {
-  // The controller's own admissible set until the identifier's is wired in:
-  // b^ on its known side within [b_abs_min, b_abs_max] (project_gain_estimate,
-  // after every update; a b^ held at a bound means the data disagree) and a
-  // stable fitted pole: with -a^ = arx(0) the pole of b^ / (z + a^) (eq. 2.15),
-  // |a^| >= 1 is a plant the heater / brake are not, and its certainty-
-  // equivalence parameters would pull theta towards an unstable design.
-  if (!arx.allFinite()) return IndirectStep::skipped_nonfinite;
-  if (!(std::fabs(arx(0)) < 1.0)) return IndirectStep::skipped_outside;
-  if (b_at_bound) return IndirectStep::skipped_at_bound;
-  return IndirectStep::taken;
-}
-
-template <bool HasOffset>
-IndirectStep CmracFirstOrder<HasOffset>::decide_indirect(const State& s, const Params& arx, bool b_at_bound) const {
-  if (s.identifier_updates < config_.indirect_warmup_updates) return IndirectStep::skipped_warmup;
-  const IndirectStep a = admissible(arx, b_at_bound);
-  if (a != IndirectStep::taken) return a;
+bool CmracFirstOrder<HasOffset>::usable(const State& s, const Params& arx, bool b_at_bound) const {
+  if (b_at_bound || !arx.allFinite() || s.identifier_updates < config_.indirect_warmup_updates) return false;
   const Params ce = law_.to_engineering(
       certainty_equivalence<HasOffset>(arx, law_.config().reference_model, law_.model_offset()));
-  if (!ce.allFinite()) return IndirectStep::skipped_nonfinite;
-  if (!law_.config().bounds.contains(ce)) return IndirectStep::skipped_outside;
-  return IndirectStep::taken;
+  return ce.allFinite() && law_.config().bounds.contains(ce);
 }
 
 template <bool HasOffset>
-IndirectStep CmracFirstOrder<HasOffset>::indirect_step(State& s, const Params& arx, std::uint32_t& flags) const {
+void CmracFirstOrder<HasOffset>::indirect_step(State& s, const Params& arx, std::uint32_t& flags) const {
   // e_theta = a_m - a^ + b^ theta is linear in theta with slope b^: the step
   // -gamma_i e_theta b^ / b^2 leaves e_theta (1 - gamma_i), i.e. it moves
   // theta a fraction gamma_i of the way to the certainty-equivalence value.
   const Params e = closed_loop_errors<HasOffset>(arx, s.law.theta, law_.config().reference_model, law_.model_offset());
   Params next = s.law.theta - (config_.gamma_indirect / arx(1)) * e;
-  if (!next.allFinite()) return IndirectStep::skipped_nonfinite;
   if (law_.project(next)) flags |= kProjected;
-  s.law.theta = next;
-  return IndirectStep::taken;
+  if (next.allFinite()) s.law.theta = next;
 }
 
 template <bool HasOffset>
@@ -185,15 +163,13 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
   ControlTelemetry& t = s.telemetry;
   if (!law_.finite(in)) return law_.reject_tick(s.law, t);
   t.flags = 0;
-  t.indirect = IndirectStep::not_due;
   const bool have_previous = s.law.ticks > 0;
 
   // 1. The applied u(t-1) and y(t-1) into the identifier; RIV's external
-  //    instruments are the noise-free y_m(t-1) and r(t-1), mapped like the
-  //    y and u they stand in for (so the per-unit RIV is the engineering one).
+  //    instruments are the noise-free y_m(t-1) and r(t-1).
   if (have_previous)
     identifier_.push(s.identifier, units.output(s.law.y_prev), units.input(in.u_applied_prev),
-                     units.output(s.law.ym_prev), units.input(s.law.r_prev));
+                     units.output(s.law.ym_prev), units.output(s.law.r_prev));
   // 2. y_m(t), e_c(t).
   const double e_c = law_.begin(s.law, in);
   // 3. Identifier update with y(t).
@@ -232,9 +208,11 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
     // A limited actuator holds the direct step only (law.saturation).
     t.adaptation_error = law_.adapt(s.law, in, e_c, frozen, Params::Zero(), t.flags);
     if (have_previous && !frozen && s.law.block_end) {  // theta is held within a block
-      t.indirect = decide_indirect(s, arx, b_at_bound);
-      if (t.indirect == IndirectStep::taken) t.indirect = indirect_step(s, arx, t.flags);
-      if (t.indirect != IndirectStep::taken) t.flags |= kIndirectSkipped;
+      if (usable(s, arx, b_at_bound)) {
+        indirect_step(s, arx, t.flags);
+      } else {
+        t.flags |= kIndirectSkipped;
+      }
     }
   }
 

@@ -16,10 +16,9 @@
 //   stable for 0 < gamma_indirect < 2. b^ is projected to its known side with
 //   b_abs_min <= |b^| <= b_abs_max (for RLS / RIV in the metric of P, so the
 //   other estimates follow as least squares would); the step is skipped
-//   (kIndirectSkipped, telemetry.indirect says why) while the identifier is
-//   warming up, the estimates are not finite, the fitted pole is not stable
-//   (|a^| >= 1), b^ sits at a bound, or their certainty-equivalence parameters
-//   lie outside law.bounds (they contradict what is known). Freezing: operator and lost excitation hold both
+//   (kIndirectSkipped) while b^ sits at a bound, the estimates are not finite,
+//   their certainty-equivalence parameters lie outside law.bounds (they
+//   contradict what is known), or the identifier is still warming up. Freezing: operator and lost excitation hold both
 //   steps; a limited actuator holds the direct step only (the identifier is
 //   told the applied u, so the indirect step stays correct).
 #include <cstdint>
@@ -80,19 +79,12 @@ class CmracFirstOrder {
   // theta(0) in engineering units (law.theta0, or the certainty-equivalence start).
   const Params& initial_parameters() const { return theta0_eng_; }
 
-  // The identifier configuration in the law's coordinates: theta0 mapped, P0 ->
-  // S_y^2 J P0 J^T (the per-unit estimator is the engineering one; public for its test).
-  static typename Identifier::Config identifier_in_law_units(const Config& c, const FirstOrderUnits<HasOffset>& u);
-
  private:
+  static typename Identifier::Config identifier_in_law_units(const Config& c, const FirstOrderUnits<HasOffset>& u);
   void validate() const;
   bool project_gain_estimate(State& s) const;
-  // Whether the estimate may enter the certainty-equivalence step: the
-  // admissible-set part (replaceable by the identifier's admissible set) and
-  // the rest (warm-up, certainty-equivalence parameters inside law.bounds).
-  IndirectStep admissible(const Params& arx, bool b_at_bound) const;
-  IndirectStep decide_indirect(const State& s, const Params& arx, bool b_at_bound) const;
-  IndirectStep indirect_step(State& s, const Params& arx, std::uint32_t& flags) const;
+  bool usable(const State& s, const Params& arx, bool b_at_bound) const;
+  void indirect_step(State& s, const Params& arx, std::uint32_t& flags) const;
   void couple(State& s, const Params& theta_before, const Params& e_cl) const;
 
   Config config_;

@@ -47,6 +47,8 @@ void FirstOrderDirectLaw<HasOffset>::validate() const {
     if (c.dead_zone.normalized != 0.0)
       reject("dead_zone.normalized applies to the robust form only; the seed's dead zone (eq. 2.52) is "
              "dead_zone.absolute on |e_c|");
+    if (c.leakage.kind != LeakageKind::none)
+      reject("leakage is a robust-form modification; the seed form (eq. 2.4-2.5) has none");
     if (c.law_period_ticks != 1) reject("law_period_ticks must be 1 in the seed form (it adapts every tick)");
     return;
   }

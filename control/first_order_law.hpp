@@ -72,25 +72,11 @@ struct FirstOrderLawConfig {
   // robust only. Engineering units. k must lie strictly on its known-sign
   // side, sgn(k*) = sgn(b_m) sgn(b_p): the defaults suit sgn = +1.
   ParameterBox<kN> bounds = default_bounds();
-  // robust only; prior in engineering units. default_leakage() is the
-  // recommended setting (the shipped heater profiles use it): the
-  // e-modification -nu |eps|/m (theta - prior) towards prior 0 (Ioannou & Sun
-  // §8.4), which bounds the parameters when unmodelled dynamics or noise keep
-  // eps from vanishing (docs/control_first_order.md §4.3). Not yet the
-  // member default: the tests of the plain law still assume none.
-  Leakage<kN> leakage{};
+  Leakage<kN> leakage{};  // robust only; prior in engineering units
   DeadZone dead_zone{};   // seed: absolute only (Delta of 2.52, on |e_c|); robust: on eps
   SaturationHandling saturation = SaturationHandling::freeze;  // robust only
   // robust only: the direct step runs once per this many ticks (see above).
   std::uint32_t law_period_ticks = 1;
-
-  static constexpr double kDefaultLeakageRate = 0.1;
-  static Leakage<kN> default_leakage() {
-    Leakage<kN> l;
-    l.kind = LeakageKind::e_modification;
-    l.rate = kDefaultLeakageRate;
-    return l;
-  }
 
   static ParameterBox<kN> default_bounds() {
     ParameterBox<kN> b;

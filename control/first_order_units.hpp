@@ -85,21 +85,10 @@ class FirstOrderUnits {
     if constexpr (HasOffset) p(2) = law(2) * s_y_ + m_y_ - m_y_ * p(0) - m_u_ * p(1);
     return p;
   }
-  // The P0 of RLS / RIV in law coordinates that makes the per-unit estimator
-  // the engineering one in other coordinates: S_y^2 J P0 J^T.
-  // Why S_y^2: with the engineering regressor phi_e = [y, u, 1] = S_y J^T phi_law
-  // and the prediction error e_eng = S_y e_law, the RLS cost
-  //   sum lambda^k e_eng^2 + (x_e - x0_e)^T P0^-1 (x_e - x0_e)
-  // is S_y^2 [sum lambda^k e_law^2 + (x_l - x0_l)^T (S_y^2 J P0 J^T)^-1 (x_l - x0_l)],
-  // and every later P obeys P_law = S_y^2 J P_eng J^T (phi^T P phi is invariant).
-  // J P0 J^T alone (the covariance of the map) is a prior S_y^2 times tighter.
-  // For RIV the same map holds when the instruments are mapped like the
-  // regressor they stand in for (y_m like y: output(); r like u: input()):
-  // the instrument v_e = S_y J^T v_law, so sum v phi^T + P0^-1 maps exactly as
-  // in RLS (docs/control_first_order.md §4.1).
+  // Covariance of the ARX estimate in law coordinates: J P J^T.
   Jacobian covariance_to_law(const Jacobian& p_eng) const {
     const Jacobian j = arx_jacobian();
-    return (s_y_ * s_y_) * (j * p_eng * j.transpose());
+    return j * p_eng * j.transpose();
   }
 
  private:

@@ -49,12 +49,7 @@ reference:
 # tuned heater settings of tests/control/first_order/first_order_configs.hpp with
 # the multi-tick error model (law_period_ticks 10 = 2.5 s) against the sensor
 # noise (docs/control_first_order.md §6.3), RLS with directional forgetting 0.999,
-# and a 30 s reference model. Robust by default (issue 10): gamma by the rule for
-# unmodelled dynamics (was 30, which diverges on a resonance the design does not
-# know), e-modification leakage (nu 0.1), P0 = 1000 I (per unit within
-# 10 % of the 1e6 I of before the P0 map was fixed). 3600 s run (seed 1) with these:
-# RMS e_c 0.165 degC after the warm-up (gamma 30 with the new defaults: 0.134): the
-# price of the gamma rule. Figures below: before issue 10. 3600 s run (seed 1): RMS e_c 0.133 degC after the
+# and a 30 s reference model. 3600 s run (seed 1): RMS e_c 0.133 degC after the
 # warm-up (a 20 s model: 0.177; the PI below with its 15 s model: 1.34). CMRAC-RIV
 # (external instruments) needs `bootstrap_ls_updates: 20` here, or it freezes after
 # its first update (docs/identification.md, RIV); with it: 0.127. The PI baseline's keys differ, so
@@ -77,11 +72,10 @@ controller:
     forgetting: directional
     lambda: 0.999
     theta0: [0.9, 0.1, 0]                               # [-a_p, b_p, c]
-    p0: {diagonal: [1000, 1000, 1000]}                  # the seed's P0 (Table 4.17); per unit 900 J P0 J^T
+    p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]}
   robust:
-    gamma: 7.5                                          # rule gamma |b_p|max,pu <= 3 D Ts / tau_m (docs/control_first_order.md §4.3)
+    gamma: 30                                           # half of the bound 2 / |b_p|max,pu = 60
     law_period_ticks: 10
-    leakage: {kind: e_modification, rate: 0.1}          # prior 0; docs/control_first_order.md §4.3
     bounds:
       lower: [-5, 0.001, -50]
       upper: [5, 5, 50]

@@ -214,21 +214,17 @@ TEST(ControllerSection, HeaterProfileIsTheFirstOrderCmrac) {
   EXPECT_DOUBLE_EQ(c->law.scaling.input.min, 0.0);
   EXPECT_DOUBLE_EQ(c->law.scaling.input.max, 5.0);
   EXPECT_EQ(c->law.theta0, want.law.theta0);
-  // The gamma rule for unmodelled dynamics (docs/control_first_order.md §4.3), not the tests' 30.
-  EXPECT_DOUBLE_EQ(c->law.gamma, 7.5);
+  EXPECT_DOUBLE_EQ(c->law.gamma, want.law.gamma);
   EXPECT_EQ(c->law.law_period_ticks, 10u);
   EXPECT_EQ(c->law.bounds.lower, want.law.bounds.lower);
   EXPECT_EQ(c->law.bounds.upper, want.law.bounds.upper);
-  // The recommended leakage (FirstOrderLawConfig::default_leakage), set in the profile.
-  EXPECT_EQ(c->law.leakage.kind, control::LeakageKind::e_modification);
-  EXPECT_DOUBLE_EQ(c->law.leakage.rate, control::FirstOrderLawConfig<true>::kDefaultLeakageRate);
+  EXPECT_EQ(c->law.leakage.kind, control::LeakageKind::none);
   EXPECT_EQ(c->law.saturation, control::SaturationHandling::freeze);
   EXPECT_EQ(c->identifier.kind, control::IdentifierKind::rls);
   EXPECT_EQ(c->identifier.rls.forgetting, ident::Forgetting::directional);
   EXPECT_DOUBLE_EQ(c->identifier.rls.lambda, 0.999);
   EXPECT_EQ(c->identifier.rls.theta0, want.identifier.rls.theta0);
-  // The seed's P0 = 1000 I (Table 4.17); the tests' 1111 I is the same prior within 10 %.
-  EXPECT_EQ(c->identifier.rls.p0, (1000.0 * ident::Matrix<3>::Identity()).eval());
+  EXPECT_EQ(c->identifier.rls.p0, want.identifier.rls.p0);
   EXPECT_DOUBLE_EQ(c->gamma_indirect, want.gamma_indirect);
   EXPECT_EQ(c->indirect_warmup_updates, want.indirect_warmup_updates);
   EXPECT_FALSE(c->start_at_certainty_equivalence);

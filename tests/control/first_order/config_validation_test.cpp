@@ -57,8 +57,12 @@ TEST(FirstOrderConfig, CommonRules) {
 TEST(FirstOrderConfig, SeedFormRules) {
   expect_law_rejected([](LawOffset& c) { c.dead_zone.normalized = 0.1; },
                       "dead_zone.normalized applies to the robust form only", AdaptationForm::seed);
-  // The seed form has no leakage (eq. 2.4-2.5): the robust default (on) is ignored, not rejected.
-  EXPECT_NO_THROW(control::MracFirstOrder<true>(heater_law<true>(AdaptationForm::seed)));
+  expect_law_rejected(
+      [](LawOffset& c) {
+        c.leakage.kind = control::LeakageKind::sigma;
+        c.leakage.rate = 0.01;
+      },
+      "leakage is a robust-form modification", AdaptationForm::seed);
   expect_law_rejected([](LawOffset& c) { c.law_period_ticks = 10; }, "law_period_ticks must be 1 in the seed form",
                       AdaptationForm::seed);
 }

@@ -45,10 +45,9 @@ control::FirstOrderLawConfig<HasOffset> heater_law(AdaptationForm form = Adaptat
 }
 
 // Identifier of the heater CMRAC: initial guess pole 0.9, gain 0.1 degC/V per
-// tick, no offset ([-a_p, b_p, c] = [0.9, 0.1, 0]), P0 = (1e6 / 900) I = 1111 I
-// (engineering units; per unit S_y^2 J P0 J^T = 1e6 J J^T, the prior every
-// result of docs/control_first_order.md §6 was measured with), about the
-// seed's 1000 I (Table 4.17).
+// tick, no offset ([-a_p, b_p, c] = [0.9, 0.1, 0]), P0 = 1e6 I (engineering
+// units). The seed's P0 = 1000 I (Table 4.17) is, in per-unit, a prior so
+// tight on c (P_cc = 1000 / 30^2) that RLS needs ~5 000 ticks instead of ~400.
 template <bool HasOffset = true>
 typename control::CmracFirstOrder<HasOffset>::Config heater_cmrac(IdentifierKind kind,
                                                                   AdaptationForm form = AdaptationForm::robust) {
@@ -61,7 +60,7 @@ typename control::CmracFirstOrder<HasOffset>::Config heater_cmrac(IdentifierKind
   c.identifier.rls.theta0 = theta0;
   c.identifier.riv.theta0 = theta0;
   c.identifier.sl.theta0 = theta0;
-  c.identifier.rls.p0 = (1e6 / 900.0) * ident::Matrix<control::kFirstOrderParameters<HasOffset>>::Identity();
+  c.identifier.rls.p0 = 1e6 * ident::Matrix<control::kFirstOrderParameters<HasOffset>>::Identity();
   c.identifier.riv.p0 = c.identifier.rls.p0;
   c.identifier.instruments.source = ident::InstrumentSource::external;  // y_m, r: noise-free
   c.gamma_indirect = 0.1;
