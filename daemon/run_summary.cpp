@@ -181,6 +181,12 @@ std::string text_percentile(const LatencyHistogram& h, const char* label, double
 
 }  // namespace
 
+std::uint64_t RunSummary::indirect_due() const {
+  std::uint64_t n = 0;
+  for (int i = 1; i < control::kIndirectStepKinds; ++i) n += indirect_[static_cast<std::size_t>(i)];
+  return n;
+}
+
 std::string RunSummary::to_json(const Extra& x) const {
   std::string j = "{\n";
   j += "  \"ticks\": " + count(ticks_) + ",\n";
@@ -199,6 +205,17 @@ std::string RunSummary::to_json(const Extra& x) const {
   j += "  \"max_abs_error\": " + num(max_abs_error()) + ",\n";
   j += "  \"saturated_fraction\": " + num(saturated_fraction()) + ",\n";
   j += "  \"u_step_rms\": " + num(u_step_rms()) + ",\n";
+  // CMRAC's indirect step by outcome; null for a law without one.
+  j += "  \"indirect_step\": ";
+  if (indirect_due() == 0) {
+    j += "null,\n";
+  } else {
+    j += "{";
+    for (int i = 1; i < control::kIndirectStepKinds; ++i)
+      j += std::string(i > 1 ? ", " : "") + "\"" + control::to_string(static_cast<control::IndirectStep>(i)) +
+           "\": " + count(indirect_[static_cast<std::size_t>(i)]);
+    j += "},\n";
+  }
   j += "  \"steps_seen\": " + std::to_string(steps_seen_) + ",\n";
   j += "  \"steps\": [";
   for (int i = 0; i < n_steps_; ++i) {
@@ -285,6 +302,21 @@ std::string RunSummary::to_text(const Extra& x) const {
       }
       t += "overruns " + std::to_string(x.overruns) + "\n";
     }
+  }
+  if (indirect_due() > 0) {
+    const auto taken = indirect_count(control::IndirectStep::taken);
+    std::snprintf(b, sizeof b, "indirect step: taken %llu of %llu updates (%.1f %%)",
+                  static_cast<unsigned long long>(taken), static_cast<unsigned long long>(indirect_due()),
+                  100.0 * static_cast<double>(taken) / static_cast<double>(indirect_due()));
+    t += b;
+    for (int i = 2; i < control::kIndirectStepKinds; ++i) {
+      const auto n = indirect_[static_cast<std::size_t>(i)];
+      if (n == 0) continue;
+      std::snprintf(b, sizeof b, ", %s %llu", control::to_string(static_cast<control::IndirectStep>(i)),
+                    static_cast<unsigned long long>(n));
+      t += b;
+    }
+    t += "\n";
   }
   if (x.supervisor) t += x.supervisor->to_text();
   if (x.hal_counters) {

@@ -65,6 +65,13 @@ class RunSummary {
   // controller feeds of the sensor noise to the valve (wear), the price a
   // high-gain PI pays for its tracking.
   void add_actuation(double t_s, double u);
+  // The primary law's indirect (certainty-equivalence) step on a tick it
+  // drove: taken, skipped and why (issue 10 item 2: a CMRAC whose indirect
+  // step was skipped on every tick ran as a plain MRAC, silently).
+  void add_indirect(control::IndirectStep s) { ++indirect_[static_cast<std::size_t>(s)]; }
+  std::uint64_t indirect_count(control::IndirectStep s) const { return indirect_[static_cast<std::size_t>(s)]; }
+  // Steps taken or skipped: 0 for a law without an indirect step.
+  std::uint64_t indirect_due() const;
   void finish(double t_end_s);  // closes the last step
 
   std::uint64_t ticks() const { return ticks_; }
@@ -119,6 +126,7 @@ class RunSummary {
   std::uint64_t u_steps_ = 0;
   double u_prev_ = 0.0, u_step_sum_sq_ = 0.0;
   bool have_u_ = false;
+  std::array<std::uint64_t, control::kIndirectStepKinds> indirect_{};
 };
 
 }  // namespace cmracd::daemon

@@ -25,6 +25,25 @@ TEST(RunSummary, RmsIaeAndMaxAfterWarmup) {
   EXPECT_NEAR(s.iae(), 2.0 * 0.01 * 100, 1e-9);  // 100 counted ticks of |2| * 0.01 s
 }
 
+TEST(RunSummary, IndirectStepsAreCountedByOutcome) {
+  RunSummary none;
+  none.add_indirect(control::IndirectStep::not_due);
+  EXPECT_EQ(none.indirect_due(), 0u);
+  EXPECT_NE(none.to_json({}).find("\"indirect_step\": null"), std::string::npos);
+  EXPECT_EQ(none.to_text({}).find("indirect step"), std::string::npos);
+
+  RunSummary s;
+  for (int i = 0; i < 3; ++i) s.add_indirect(control::IndirectStep::taken);
+  s.add_indirect(control::IndirectStep::skipped_untrusted);
+  s.add_indirect(control::IndirectStep::not_due);  // no update this tick: neither taken nor skipped
+  EXPECT_EQ(s.indirect_due(), 4u);
+  const std::string j = s.to_json({});
+  EXPECT_NE(j.find("\"indirect_step\": {\"taken\": 3, \"skipped_warmup\": 0, \"skipped_untrusted\": 1,"),
+            std::string::npos) << j;
+  const std::string t = s.to_text({});
+  EXPECT_NE(t.find("indirect step: taken 3 of 4 updates (75.0 %), skipped_untrusted 1"), std::string::npos) << t;
+}
+
 TEST(RunSummary, ActuatorStepsAfterWarmup) {
   RunSummary s(SummaryConfig{1.0, 1e-9, 0.02});
   // u = 0 ... 9 V ramp in the warm-up (ignored), then 5, 6, 5, 6, ...: every
