@@ -237,7 +237,11 @@ TEST(FaultMatrix, StuckLoadCell) {
 TEST(FaultMatrix, LatchUpOfAWrongModelEndsInFaultWithinASecond) {
   // Issue 8: the identifier's poles a few percent off the true ones
   // (1.699 -> 1.72, -0.6996 -> -0.7196): the valve went to 10 V and stayed.
-  const Outcome o = run(kBrake, {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]"}, 5);
+  // With the profile's prior of that report (a structured prior about the true model; the
+  // profile's prior is identified from data now, docs/identification.md).
+  const Outcome o = run(kBrake, {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]",
+                                 "controller.identifier.p0={structured_prior: {equation_noise_sigma: 3.0e-4}}"},
+                        5);
   const std::size_t i = o.log.first_with(sup::FaultClass::control_latch);
   ASSERT_LT(i, o.log.rows.size());
   // The latch-up begins where the valve sits at 10 V with the torque above the model
@@ -259,6 +263,7 @@ TEST(FaultMatrix, LatchUpOfAWrongModelEndsInFaultWithinASecond) {
 TEST(FaultMatrix, LatchUpHandedToTheFallbackPiIsRescued) {
   const Outcome o = run(kBrake,
                         {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]",
+                         "controller.identifier.p0={structured_prior: {equation_noise_sigma: 3.0e-4}}",
                          "supervisor.control_latch={reaction: fallback}",
                          // The trials' PI grid's kp 0.005 V/Nm, T_i 0.05 s, on the same reference model.
                          "supervisor.fallback={type: pi, kp: 0.005, ki_per_s: 0.1, tracking_time_s: 0.05, "
