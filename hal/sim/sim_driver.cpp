@@ -93,6 +93,9 @@ void SimDriver::sample() {
   const double y_sensor = sensor_.measure(sensor_state_, sensor_transducer_.to_raw(y_true), white_, coloured_);
   const ActiveFaults f = faults_.active(tick_);
   faults_now_ = f;
+  // A stall whose first tick is passed over by a catch-up (the loop was
+  // already late there) still happens, at this read: kept until acquire().
+  if (f.stall_starts) pending_stall_s_ += f.stall_s;
   RawSample s{y_sensor, SampleState::fresh};
   if (f.has(FaultKind::stuck)) {
     if (!stuck_latched_) stuck_hold_ = std::isnan(f.stuck_value) ? y_sensor : f.stuck_value;
@@ -145,14 +148,14 @@ bool SimDriver::acquire(double t_s, double, std::span<RawSample> samples) {
   have_new_sample_ = false;
   const ActiveFaults& f = faults_now_;  // this tick's, as sample() found them
   if (has_estop_) samples[kEstop] = RawSample{f.has(FaultKind::estop) ? 0.0 : 1.0, SampleState::fresh};
-  if (f.stall_starts && !stall_done_for_tick_) {
+  if (pending_stall_s_ > 0.0) {
     // The loop stalls here (a driver blocked in the kernel, a page fault
     // storm): real time passes, the world catches up on the next read.
-    stall_done_for_tick_ = true;
-    truth_.stalled_s += f.stall_s;
-    std::this_thread::sleep_for(std::chrono::duration<double>(f.stall_s));
+    const double stall_s = pending_stall_s_;
+    pending_stall_s_ = 0.0;
+    truth_.stalled_s += stall_s;
+    std::this_thread::sleep_for(std::chrono::duration<double>(stall_s));
   }
-  if (!f.stall_starts) stall_done_for_tick_ = false;
   return !f.has(FaultKind::read_error);
 }
 

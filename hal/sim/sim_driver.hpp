@@ -116,7 +116,7 @@ class SimDriver final : public HalDriver {
   bool has_estop_ = false;
   bool has_watchdog_ = false;
   double watchdog_level_ = 0.0;
-  bool stall_done_for_tick_ = false;
+  double pending_stall_s_ = 0.0;  // stalls sampled but not yet slept (see sample())
   ActiveFaults faults_now_{};  // the faults of the tick last sampled
   bool stuck_latched_ = false;
   double stuck_hold_ = 0.0;

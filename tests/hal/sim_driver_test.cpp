@@ -126,6 +126,23 @@ TEST(SimDriver, TooLateAReadSkipsAheadAndCountsTheSlip) {
   EXPECT_EQ(d.truth().tick, 11);
 }
 
+TEST(SimDriver, AStallWhoseTickACatchUpPassesOverStillHappens) {
+  // A loop already late at the stall's tick replays it inside a catch-up;
+  // the stall must still happen (at that read), once. Under a loaded CI
+  // machine this was the difference between a stall and none.
+  auto c = unit_bench();
+  c.faults = {{FaultKind::stall, 0.003, 0.001, 0.02}};
+  SimDriver d(c);
+  d.activate();
+  d.read(0.0, 1e-3);
+  d.read(0.005, 1e-3);  // replays ticks 1..5: tick 3 is the stall's first
+  EXPECT_EQ(d.truth().tick, 5);
+  EXPECT_DOUBLE_EQ(d.truth().stalled_s, 0.02);
+  d.read(0.0052, 1e-3);  // the same tick again: no second stall
+  d.read(0.006, 1e-3);
+  EXPECT_DOUBLE_EQ(d.truth().stalled_s, 0.02);
+}
+
 TEST(SimDriver, TransducersApartFromTheChannelsSimulateACalibrationError) {
   // The HAL believes 0-10 V = 0-100 %; the valve really does 0-10 V =
   // 0-110 %. And the sensor really puts out 0-10 V over 0-99 units while
