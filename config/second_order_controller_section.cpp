@@ -62,6 +62,11 @@ Common parse_common(const YamlSection& c, double period_s) {
     out.scaling.input.min = s.number("input_min", Range::any());
     out.scaling.input.max = s.number("input_max", Range::any());
     if (!(out.scaling.input.max > out.scaling.input.min)) s.fail("input_max", "must be greater than input_min");
+    // The YAML laws have no offset parameter (docs/control_second_order.md section 4).
+    if (out.scaling.output.min != 0.0 || out.scaling.input.min != 0.0)
+      s.fail(out.scaling.output.min != 0.0 ? "output_min" : "input_min",
+             "must be 0 without an offset parameter: a shifted range adds a constant to the plant that "
+             "theta^T varpi cannot match (at theta* the loop sits off the reference model)");
     s.finish();
   }
   if (const auto t = c.numbers_if("theta0", kN, kN)) out.theta0 = to_vector(*t);
@@ -117,7 +122,12 @@ control::RobustLawConfig<kN> parse_robust(const YamlSection& c, double k_sign) {
   }
   r.adaptation_decimation = static_cast<int>(
       s->integer_or("adaptation_decimation", 1, 1, control::kMaxAdaptationDecimation));
-  r.leakage = parse_leakage<kN>(*s);
+  // Absent: the law's default (e-modification towards the start). Given without a
+  // prior: towards the start as well; a given prior is used as it is.
+  if (s->has("leakage")) {
+    r.leakage = parse_leakage<kN>(*s);
+    r.leakage_towards_start = !s->section("leakage").has("prior");
+  }
   r.dead_zone = parse_dead_zone(*s);
   r.freeze_on_saturation = s->boolean_or("freeze_on_saturation", true);
   s->finish();
@@ -151,7 +161,13 @@ void describe_robust(std::ostream& os, const control::RobustLawConfig<kN>& r) {
      << "\n    bounds: {lower: " << yaml_list(r.box.lower)
      << ", upper: " << yaml_list(r.box.upper) << "}\n    adaptation_decimation: "
      << r.adaptation_decimation << "\n";
-  describe_leakage_and_dead_zone(os, r.leakage, r.dead_zone);
+  // As describe_leakage_and_dead_zone, but a prior at the start is written as no prior.
+  os << "    leakage: {kind: " << to_string(r.leakage.kind);
+  if (r.leakage.kind != control::LeakageKind::none) {
+    os << ", rate: " << r.leakage.rate;
+    if (!r.leakage_towards_start) os << ", prior: " << yaml_list(r.leakage.prior);
+  }
+  os << "}\n    dead_zone: {absolute: " << r.dead_zone.absolute << ", normalized: " << r.dead_zone.normalized << "}\n";
   os << "    freeze_on_saturation: " << (r.freeze_on_saturation ? "true" : "false") << "\n";
 }
 

@@ -58,24 +58,60 @@ CmracSecondOrder<HasOffset>::CmracSecondOrder(const Config& config)
       throw std::invalid_argument(kWho + ": start_at_certainty_equivalence: the identifier's initial estimate " +
                                   "gives a non-finite theta* (k^_p = 0?)");
   }
+  if (config_.form == AdaptationForm::robust) admissible_set_ = build_admissible_set();
   if (config_.form == AdaptationForm::robust && !config_.robust.box.contains(theta_init_))
     throw std::invalid_argument(kWho + ": the initial theta (theta0 or the certainty-equivalence theta) must lie " +
                                 "inside robust.box");
+  // Leakage towards the start (the default): the initial theta is what the profile vouches for.
+  if (config_.robust.leakage_towards_start) config_.robust.leakage.prior = theta_init_;
+}
+
+// x = [-a1, -a2, b1, b2 (, c)]: the stability triangle at pole_radius_max
+// (ident/arx_admissible_set.hpp), k^_p = b1 on sgn(k_p)'s side within
+// |k_m| [rho_min, rho_max], and the zero b_p0 = b2 / b1 inside
+// |b_p0| <= b_p0_max: |b2| <= b_p0_max sgn(k_p) b1, two linear rows.
+template <bool HasOffset>
+ident::AdmissibleSet<CmracSecondOrder<HasOffset>::kParameters> CmracSecondOrder<HasOffset>::build_admissible_set()
+    const {
+  const auto& rc = config_.robust;
+  if (!(config_.pole_radius_max > 0.0 && config_.pole_radius_max < 1.0))
+    throw std::invalid_argument(kWho + ": pole_radius_max must be in (0, 1): the pole estimates are kept stable " +
+                                "with a margin, got " + std::to_string(config_.pole_radius_max));
+  const double km = std::fabs(config_.reference_model.k_m);
+  ident::ArxAdmissibleSpec spec;
+  spec.enabled = true;
+  spec.pole_radius_max = config_.pole_radius_max;
+  spec.gain_sign = config_.k_p_sign > 0 ? 1 : -1;
+  spec.gain_abs_min = km * rc.rho_min;
+  spec.gain_abs_max = km * rc.rho_max;
+  ident::AdmissibleSet<kParameters> set = ident::arx_admissible_set<2, 2, HasOffset>(spec);
+  typename ident::AdmissibleSet<kParameters>::Row g = ident::AdmissibleSet<kParameters>::Row::Zero();
+  const double sc = config_.b_p0_max * config_.k_p_sign;
+  g(3) = 1.0;
+  g(2) = -sc;
+  set.add(g, 0.0);
+  g(3) = -1.0;
+  set.add(g, 0.0);
+  // theta0 outside the set (the library default theta0 = 0 has k^_p = 0) is
+  // projected into it by the first update, as the bounds always were.
+  return set;
 }
 
 template <bool HasOffset>
 typename CmracSecondOrder<HasOffset>::State CmracSecondOrder<HasOffset>::initial_state(double y0, double u0,
-                                                                                         double r0) const {
+                                                                                         double) const {
   State s;
   s.theta = theta_init_;
-  const double y = units_.y_in(y0), u = units_.u_in(u0), r = units_.y_in(r0);
-  s.signals = signals_.steady_state(y, u, r);
+  const double y = units_.y_in(y0), u = units_.u_in(u0);
+  s.signals = signals_.steady_state(y, u);  // y_m(0) = y0: bumpless (docs section 4)
   s.identifier = identifier_.initial_state(y, u);
-  // Instrument history in equilibrium too: external instruments are (y_m, r).
+  // Instrument history in equilibrium too: external instruments are (y_m, r), with
+  // the reference the model's past was fed (y0 / W_m(1)).
   const typename Identifier::Instruments::Regressor instrument_regressor(config_.identifier.nk);
   const bool external = config_.identifier.instruments.source == ident::InstrumentSource::external;
   s.identifier.instruments.history =
-      external ? instrument_regressor.steady_history(Signals::y_m(s.signals), r) : instrument_regressor.steady_history(y, u);
+      external ? instrument_regressor.steady_history(Signals::y_m(s.signals), s.signals.varpi_prev(0))
+               : instrument_regressor.steady_history(y, u);
   const auto p = plant_from_estimate<HasOffset>(identifier_.theta(s.identifier));
   s.rho = p.k_p / config_.reference_model.k_m;
   s.e_cl = closed_loop_errors<HasOffset>(s.theta, p, config_.reference_model);
@@ -108,6 +144,7 @@ double CmracSecondOrder<HasOffset>::step_seed(State& s, const ControlInput& in) 
   const double ym = Signals::y_m(s.signals);
   const double e_c = in.y - ym;  // (2.30)
   std::uint32_t flags = 0;
+  s.telemetry.indirect = IndirectStep::not_due;
   if (!in.adaptation_enabled) {
     flags |= kFrozenExternal;
   } else {
@@ -121,6 +158,7 @@ double CmracSecondOrder<HasOffset>::step_seed(State& s, const ControlInput& in) 
     s.n_i = seed_n_i(p.b_p0 - m.b_m0, zeta, Signals::u_f(s.signals));
     const bool usable = s.e_cl.allFinite();
     if (!usable) flags |= kIndirectSkipped;  // k^_p = 0: b^_p0 undefined, the e_cl terms are dropped
+    s.telemetry.indirect = usable ? IndirectStep::taken : IndirectStep::skipped_nonfinite;
     const Theta theta_before = s.theta;
     flags |= seed_cmrac_step(config_.seed, config_.k_p_sign, m.k_m, e_c, zeta, usable ? s.e_cl : Theta::Zero().eval(),
                              s.theta);
@@ -152,6 +190,7 @@ double CmracSecondOrder<HasOffset>::step_robust(State& s, const ControlInput& in
   s.regression.add(identifier_.phi(s.identifier), identifier_.instrument(s.identifier), y);
   s.block.add(y - ym, signals_.zeta(s.signals), Signals::u_f(s.signals), in.actuator_limited_prev,
               !in.adaptation_enabled);
+  s.telemetry.indirect = IndirectStep::not_due;
   if (s.block.count >= rc.adaptation_decimation) flags |= robust_update(s);
   const double u = s.theta.dot(varpi);
   Signals::store(s.signals, varpi, y);
@@ -160,60 +199,102 @@ double CmracSecondOrder<HasOffset>::step_robust(State& s, const ControlInput& in
 }
 
 // Once per block: identifier on the averaged regression, then direct + indirect steps.
+// What may run (one rule with the first order, docs section 4 "Scopes"):
+//   identifier        always: it is told the applied u, so saturation and an operator
+//                     freeze do not make its data wrong (issue 10: a wrong model must
+//                     not be frozen in exactly when the loop is in trouble);
+//   direct step       not while limited (freeze_on_saturation: the limiter's share of
+//                     eps would wind theta up), in the dead zone, frozen or with lost excitation;
+//   indirect step     whenever indirect_gate() allows it, also while limited and in the
+//                     dead zone; not while frozen or with lost excitation.
 template <bool HasOffset>
 std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
   const auto& rc = config_.robust;
   const auto& m = config_.reference_model;
   std::uint32_t flags = 0;
   const double inv = 1.0 / s.block.count;
-  if (s.block.held) {
-    flags |= kFrozenExternal;
-  } else {
+  // A held block (adaptation disabled on some tick: the operator's freeze, or
+  // the supervisor's refill after a gap, whose regressors span the gap) does
+  // not reach the identifier: its data are not the plant's (issue 8: a 0.5 s
+  // dropout collapsed the gain estimate by 95 %). A limited one does.
+  if (!s.block.held) {
     const ident::UpdateResult res = identifier_.update_regression(s.identifier, s.regression.phi * inv,
                                                                   s.regression.v * inv, s.regression.y * inv);
     if (res.status != ident::UpdateStatus::applied) flags |= kIdentifierSkipped;
     if (std::isfinite(res.prediction_error)) s.e_i = -res.prediction_error;
   }
-  flags |= project_estimate(s);
+  // The admissible set of the estimates (to be replaced by the identifier's own projection).
+  const bool at_bound = project_estimate(s);
+  if (at_bound) flags |= kProjected;
   const auto p = plant_from_estimate<HasOffset>(identifier_.theta(s.identifier));
   s.rho = p.k_p / m.k_m;  // within sgn * [rho_min, rho_max] after the projection
   s.e_cl = closed_loop_errors<HasOffset>(s.theta, p, m);
   const Theta z = s.block.zeta * inv;
   const AugmentedError a = augmented_error(s.block.e * inv, z, s.block.u_f * inv, s.theta, s.rho);
   s.eps = a.eps;
-  if (s.block.held) {
-    // flagged above
-  } else if (s.block.limited && rc.freeze_on_saturation) {
-    flags |= kFrozenSaturation;
-  } else if (config_.freeze_on_lost_excitation && identifier_.excitation_lost(s.identifier)) {
-    flags |= kFrozenExcitation;
-  } else {
-    flags |= direct_step(rc, rho_sign_, a, z, s.theta);
-    // The indirect step descends from where the direct step left theta.
-    const Theta e_cl = closed_loop_errors<HasOffset>(s.theta, p, m);
-    const Theta grad = closed_loop_error_gradient<HasOffset>(p, m);
-    if (e_cl.allFinite() && grad.allFinite() && (grad.array() != 0.0).all()) {
-      indirect_step(config_.gamma_indirect, e_cl, grad, s.theta);
-    } else {
-      flags |= kIndirectSkipped;
-    }
-    if (rc.box.project(s.theta)) flags |= kProjected;
-    ++s.updates;
-  }
+  const bool held = s.block.held, limited = s.block.limited;
+  const bool excitation_lost = config_.freeze_on_lost_excitation && identifier_.excitation_lost(s.identifier);
   s.block.reset();
   s.regression.reset();
+  if (held || excitation_lost) {
+    flags |= held ? kFrozenExternal : kFrozenExcitation;
+    return flags;  // telemetry.indirect stays not_due
+  }
+  if (limited && rc.freeze_on_saturation) {
+    flags |= kFrozenSaturation;
+  } else {
+    flags |= direct_step(rc, rho_sign_, a, z, s.theta);
+  }
+  // The indirect step descends from where the direct step left theta.
+  const IndirectStep gate = indirect_gate(s, p, at_bound);
+  s.telemetry.indirect = gate;
+  if (gate == IndirectStep::taken) {
+    indirect_step(config_.gamma_indirect, closed_loop_errors<HasOffset>(s.theta, p, m),
+                  closed_loop_error_gradient<HasOffset>(p, m), s.theta);
+  } else {
+    flags |= kIndirectSkipped;
+  }
+  if (rc.box.project(s.theta)) flags |= kProjected;
+  ++s.updates;
   return flags;
 }
 
-// k^_p onto sgn(k_p) |k_m| [rho_min, rho_max] (away from zero, on its known side) and
-// |b^_p0| <= b_p0_max < 1, so that the cancelled zero is stable (spec: needs |b_p0| < 1).
+// Whether the certainty-equivalence pull may act on this update (the first order's
+// rule, control/cmrac_first_order.cpp usable()): not from an estimate held on the
+// boundary of its admissible set (the data then say something the set forbids, and
+// the step would pull theta to the bound's theta*: issue 10, first order), not
+// towards a theta* outside the box, not on non-finite values. The identifier's trust
+// measure belongs here as one more reason (IndirectStep::skipped_untrusted).
 template <bool HasOffset>
-std::uint32_t CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
-  const auto& rc = config_.robust;
+IndirectStep CmracSecondOrder<HasOffset>::indirect_gate(const State& s, const ident::SecondOrderPlant& p,
+                                                        bool at_bound) const {
+  const auto& m = config_.reference_model;
+  const Theta grad = closed_loop_error_gradient<HasOffset>(p, m);
+  if (!s.theta.allFinite() || !grad.allFinite() || !(grad.array() != 0.0).all()) return IndirectStep::skipped_nonfinite;
+  const Theta ce = matching_theta<HasOffset>(p, m);
+  if (!ce.allFinite()) return IndirectStep::skipped_nonfinite;
+  if (at_bound) return IndirectStep::skipped_at_bound;
+  if (!config_.robust.box.contains(ce)) return IndirectStep::skipped_outside;
+  return IndirectStep::taken;
+}
+
+// The admissible set of the estimates: k^_p onto sgn(k_p) |k_m| [rho_min, rho_max]
+// (away from zero, on its known side) and |b^_p0| <= b_p0_max < 1, so that the
+// cancelled zero is stable (spec: needs |b_p0| < 1). True if an estimate was moved.
+template <bool HasOffset>
+bool CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
+  // Onto the admissible set in the metric of P^-1 (all entries move, by their
+  // correlation with those that left the set): stable poles with a margin,
+  // k^_p in sgn(k_p) |k_m| [rho_min, rho_max], |b^_p0| <= b_p0_max < 1.
   Theta& x = identifier_.theta(s.identifier);
+  const ident::ProjectionResult r = identifier_.project(s.identifier, admissible_set_);
+  if (r.projected && r.exact) return true;
+  // Inside, or the solver gave up (its iteration cap): the gain and the zero
+  // clipped one at a time, so that they are on their known side at least.
+  const auto& rc = config_.robust;
   const double km = std::fabs(config_.reference_model.k_m);
   const double lo = km * rc.rho_min, hi = km * rc.rho_max;
-  bool moved = false;
+  bool moved = r.projected;
   const double mag = config_.k_p_sign * x(2);
   if (!(mag >= lo)) {
     x(2) = config_.k_p_sign * lo;
@@ -227,7 +308,7 @@ std::uint32_t CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
     x(3) = std::isfinite(x(3)) ? std::copysign(bound, x(3)) : 0.0;
     moved = true;
   }
-  return moved ? kProjected : 0u;
+  return moved;
 }
 
 template <bool HasOffset>

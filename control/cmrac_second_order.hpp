@@ -9,8 +9,10 @@
 //   robust: per unit; the augmented-error direct law with rho^ = k^_p / k_m taken from the
 //           identifier, then the indirect step (Gauss-Newton descent of 1/2 |e_cl|^2, gain in
 //           (0, 2)); projection of theta and of the estimates (k^_p on its sign's side, away
-//           from zero; |b^_p0| < 1 for the zero cancellation), leakage, dead zone, freezing
-//           while limited, disabled, or with lost excitation. Identifier and laws run once
+//           from zero; |b^_p0| < 1 for the zero cancellation), leakage (e-modification
+//           towards the start by default), dead zone, freezing of the direct step while
+//           limited, of both steps while disabled or with lost excitation; the identifier
+//           always runs on the applied u. Identifier and laws run once
 //           every adaptation_decimation ticks on block averages of the exact 1-ms regressions
 //           (y = phi^T x and e = rho (u_f - theta*^T zeta) are linear, so they hold for averages).
 // The tick allocates nothing and reads no clock.
@@ -19,6 +21,7 @@
 #include "control/adaptation_form.hpp"
 #include "control/controller_io.hpp"
 #include "control/plant_identifier.hpp"
+#include "ident/arx_admissible_set.hpp"
 #include "control/reference_model.hpp"
 #include "control/second_order_common.hpp"
 #include "control/second_order_matching.hpp"
@@ -50,6 +53,10 @@ struct CmracSecondOrderConfig {
   RobustLawConfig<kParameters> robust{};
   double gamma_indirect = 0.05;           // robust: indirect (Gauss-Newton) gain per update, in (0, 2)
   double b_p0_max = 0.98;                 // robust: |b^_p0| <= b_p0_max < 1 (zero cancellation)
+  // robust: both pole estimates within this radius (per 1-ms sample; the
+  // brake's slow pole is 0.998): a fit with an unstable pole never reaches
+  // the certainty-equivalence step (issue 10).
+  double pole_radius_max = 0.9999;
   bool freeze_on_lost_excitation = true;  // robust: needs identifier.min_excitation_ratio > 0
 };
 
@@ -101,7 +108,10 @@ class CmracSecondOrder {
   // theta(0): config.theta0, or theta* of the identifier's initial estimate.
   const Theta& initial_theta() const { return theta_init_; }
 
-  // Equilibrium at y0, u0, r0 (engineering units).
+  // Equilibrium at the measured y0 and the applied u0 (engineering units): the
+  // reference model starts at y_m(0) = y0, the filters and the identifier's
+  // histories at (y0, u0), so e_c(0) = 0 (bumpless). r0 (the first reference) is not
+  // needed for that: kept so that callers passing it compile.
   State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
 
   // u(t) in engineering units; updates s.telemetry. A non-finite y, r or u_applied_prev
@@ -112,7 +122,9 @@ class CmracSecondOrder {
   double step_seed(State& s, const ControlInput& in) const;
   double step_robust(State& s, const ControlInput& in) const;
   std::uint32_t robust_update(State& s) const;
-  std::uint32_t project_estimate(State& s) const;
+  bool project_estimate(State& s) const;
+  ident::AdmissibleSet<kParameters> build_admissible_set() const;
+  IndirectStep indirect_gate(const State& s, const ident::SecondOrderPlant& p, bool at_bound) const;
   void finish(State& s, double u_work, double y_work, double ym_work, double e_i, double eps,
               std::uint32_t flags) const;
 
@@ -122,6 +134,7 @@ class CmracSecondOrder {
   Identifier identifier_;
   double rho_sign_;
   Theta theta_init_;
+  ident::AdmissibleSet<kParameters> admissible_set_{};  // robust form: what is known of the estimates
 };
 
 extern template class CmracSecondOrder<false>;

@@ -35,15 +35,18 @@ MracSecondOrder<HasOffset>::MracSecondOrder(const Config& config)
     : config_(validated(config)),
       units_(config.form, config.scaling),
       signals_(config.reference_model),
-      rho_sign_(rho_sign(config.reference_model, config.k_p_sign)) {}
+      rho_sign_(rho_sign(config.reference_model, config.k_p_sign)) {
+  // Leakage towards the start (the default): theta0 is what the profile vouches for.
+  if (config_.robust.leakage_towards_start) config_.robust.leakage.prior = config_.theta0;
+}
 
 template <bool HasOffset>
 typename MracSecondOrder<HasOffset>::State MracSecondOrder<HasOffset>::initial_state(double y0, double u0,
-                                                                                       double r0) const {
+                                                                                       double) const {
   State s;
   s.theta = config_.theta0;
   s.rho = config_.rho0;
-  s.signals = signals_.steady_state(units_.y_in(y0), units_.u_in(u0), units_.y_in(r0));
+  s.signals = signals_.steady_state(units_.y_in(y0), units_.u_in(u0));  // y_m(0) = y0: bumpless
   s.telemetry.ym = y0;
   s.telemetry.u = u0;
   copy_to(s.telemetry.theta, s.telemetry.n_theta, s.theta);

@@ -64,7 +64,11 @@ class MracSecondOrder {
 
   const Config& config() const { return config_; }
 
-  // Equilibrium at y0, u0, r0 (engineering units): bumpless when u0 = theta0^T varpi.
+  // Equilibrium at the measured y0 and the applied u0 (engineering units): the
+  // reference model starts at y_m(0) = y0 and the filters at (y0, u0), so e_c(0) = 0;
+  // u(0) = theta^T varpi(0) equals u0 when theta matches the plant and r(0) = y0
+  // (a prefilter started at y0). r0 (the first reference) is not needed for that:
+  // kept so that callers passing it compile.
   State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
 
   // u(t) in engineering units; updates s.telemetry. A non-finite y, r or u_applied_prev

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ident/admissible_set.hpp"
 #include "ident/arx_regressor.hpp"
 #include "ident/instrument_builder.hpp"
 #include "ident/riv.hpp"
@@ -123,6 +124,21 @@ class PlantIdentifier {
   void push(State& s, double y, double u, double zy = 0.0, double zw = 0.0) const {
     regressor_.push(s.history, y, u);
     if (config_.kind == IdentifierKind::riv) instruments_.push(s.instruments, y, u, s.riv.theta, zy, zw);
+  }
+
+  // Projects the estimate onto an admissible set (ident/admissible_set.hpp)
+  // in the metric of the estimator's P^-1: RLS its P, RIV the symmetric part
+  // of its P (the set does that), SL the Euclidean metric (it keeps no P).
+  // P is left as it is (Goodwin & Sin 1984 §3.7: the projection cannot
+  // increase the distance (x - theta*)^T P^-1 (x - theta*) to an admissible
+  // truth, so the estimator's convergence argument survives it).
+  ident::ProjectionResult project(State& s, const ident::AdmissibleSet<kParameters>& set) const {
+    switch (config_.kind) {
+      case IdentifierKind::rls: return set.project(s.rls.theta, s.rls.p);
+      case IdentifierKind::riv: return set.project(s.riv.theta, s.riv.p);
+      case IdentifierKind::sl: break;
+    }
+    return set.project(s.sl.theta, ident::Matrix<kParameters>::Identity());
   }
 
   const Vector& theta(const State& s) const {

@@ -52,6 +52,15 @@ void validate_common(const std::string& who, AdaptationForm form, const SecondOr
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(who + ": scaling: " + e.what());
     }
+    // Per unit, y_pu = (y - y_min) / S_y and u_pu = (u - u_min) / S_u: a nonzero
+    // minimum adds the constant c = (R_p(1) y_min - k_p Z_p(1) u_min) / S_y to the
+    // plant of eq. 2.27, which [k, theta1, theta2, theta0] cannot match: at theta* the
+    // loop would sit off the reference model (201 Nm on a 1000-5000 Nm range). The
+    // offset form (HasOffset, d* of docs section 2) matches it.
+    if (N == 4 && (scaling.output.min != 0.0 || scaling.input.min != 0.0))
+      throw std::invalid_argument(who + ": scaling.output.min and scaling.input.min must be 0 without an offset " +
+                                  "parameter: a shifted per-unit range adds a constant to the plant that theta^T " +
+                                  "varpi cannot match (use the offset form, HasOffset = true)");
   }
 }
 

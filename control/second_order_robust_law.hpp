@@ -38,13 +38,31 @@ ParameterBox<N> default_second_order_box() {
   return b;
 }
 
+// The default leakage: e-modification -nu |eps|/m (theta - theta_start), nu = 0.01
+// per update (docs/control_second_order.md, "Leakage"). It vanishes with eps, so a
+// matched loop is not biased, and it bounds the drift that unmodelled dynamics and
+// bounded disturbances cause (Ioannou & Sun §8.5.3).
+inline constexpr double kDefaultEModificationRate = 0.01;
+
+template <int N>
+Leakage<N> default_second_order_leakage() {
+  Leakage<N> l;
+  l.kind = LeakageKind::e_modification;
+  l.rate = kDefaultEModificationRate;
+  return l;
+}
+
 template <int N>
 struct RobustLawConfig {
   double gamma = 0.1;     // direct gain per adaptation update
   double rho_min = 0.05;  // bounds on |rho| = |k_p / k_m| (per unit): projection and the stability check
   double rho_max = 10.0;
   ParameterBox<N> box = default_second_order_box<N>();  // k's bound must exclude zero on sgn(k*)'s side
-  Leakage<N> leakage{};   // sigma- or e-modification towards leakage.prior, per update
+  // sigma- or e-modification (normalized: |eps|/m) towards leakage.prior, per update.
+  Leakage<N> leakage = default_second_order_leakage<N>();
+  // true: the controller replaces leakage.prior by its initial theta (theta0 or the
+  // certainty-equivalence theta), the value the profile vouches for.
+  bool leakage_towards_start = true;
   DeadZone dead_zone{};   // on |eps| (absolute) or |eps| / m (normalized)
   bool freeze_on_saturation = true;
   int adaptation_decimation = 1;  // M: adapt once every M ticks on block averages
@@ -126,8 +144,11 @@ AugmentedError augmented_error(double e, const ident::Vector<N>& zeta, double u_
 template <int N>
 std::uint32_t direct_step(const RobustLawConfig<N>& c, double rho_sign, const AugmentedError& a,
                           const ident::Vector<N>& zeta, ident::Vector<N>& theta) {
-  if (c.dead_zone.contains(a.eps, std::sqrt(a.m2))) return kInDeadZone;
-  const ident::Vector<N> leak = c.leakage.step(theta, a.eps);
+  const double m = std::sqrt(a.m2);
+  if (c.dead_zone.contains(a.eps, m)) return kInDeadZone;
+  // e-modification on |eps|/m, as in the first order: the normalized error is what
+  // the gradient step is scaled by, so nu means the same on any signal level.
+  const ident::Vector<N> leak = c.leakage.step(theta, a.eps / m);
   theta -= (c.gamma * rho_sign * a.eps / a.m2) * zeta;
   theta += leak;
   return 0;

@@ -40,11 +40,18 @@ class SecondOrderSignals {
   const SecondOrderReferenceModel& model() const { return model_; }
   const SensitivityFilters& filters() const { return filters_; }
 
-  // Everything in equilibrium at constant y0, u0, r0 (a bumpless start).
-  State steady_state(double y0, double u0, double r0) const {
+  // Everything in equilibrium at the measured output y0 and the applied command u0:
+  // a bumpless start (issue 10). The reference model included: y_m(0) = y0, as if r
+  // had been y0 / W_m(1) before the start, so that e_c(0) = y0 - y_m(0) = 0 whatever
+  // the first reference is (a brake starts empty against 1000 Nm). The sensitivity
+  // filters (after eq. 2.9) and every W_m-filtered signal (after eq. 2.43) are
+  // consistent with that past, so the error model e = rho (u_f - theta*^T zeta)
+  // holds from the first tick on. The reference the loop then follows moves y_m
+  // through W_m from there.
+  State steady_state(double y0, double u0) const {
     State s;
     s.omega = filters_.steady_state(u0, y0);
-    s.varpi_prev = varpi_of(s.omega, r0, y0);
+    s.varpi_prev = varpi_of(s.omega, y0 / model_.dc_gain(), y0);
     for (int i = 0; i < N; ++i) s.zeta[i] = control::steady_state(model_, s.varpi_prev(i));
     s.u_f = control::steady_state(model_, u0);
     s.y_prev = y0;

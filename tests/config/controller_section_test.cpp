@@ -126,7 +126,11 @@ TEST(ControllerSection, WaterBrakeProfileIsTheTunedCmrac) {
   EXPECT_EQ(c->robust.box.lower, want.robust.box.lower);
   EXPECT_EQ(c->robust.box.upper, want.robust.box.upper);
   EXPECT_EQ(c->robust.adaptation_decimation, 20);
-  EXPECT_EQ(c->robust.leakage.kind, control::LeakageKind::none);
+  // Leakage is not in the profile: the law's default, e-modification towards the start.
+  EXPECT_EQ(c->robust.leakage.kind, want.robust.leakage.kind);
+  EXPECT_EQ(c->robust.leakage.kind, control::LeakageKind::e_modification);
+  EXPECT_DOUBLE_EQ(c->robust.leakage.rate, want.robust.leakage.rate);
+  EXPECT_TRUE(c->robust.leakage_towards_start);
   EXPECT_DOUBLE_EQ(c->gamma_indirect, 0.05);
   // The law builds: the certainty-equivalence start of the identified model lies
   // inside robust.bounds (the constructor checks it).
@@ -298,6 +302,38 @@ TEST(ControllerSection, CrossFieldRulesAreRejectedAtTheirKey) {
                {"controller.robust.bounds.lower", "must be > 0", "lower: [-0.05"});
   expect_error(replaced(kCmrac, "output_max: 5000", "output_max: -1"),
                {"controller.scaling.output_max", "greater than output_min", "  scaling:"});
+}
+
+// Second order: a shifted per-unit range has no offset parameter to match it
+// (docs/control_second_order.md section 4); leakage defaults to e-modification
+// towards the start and is written back without a prior, so that the printed
+// profile runs identically; a given prior is kept.
+TEST(ControllerSection, SecondOrderShiftedRangeIsRefusedAndLeakageDefaultsToTheStart) {
+  expect_error(replaced(kCmrac, "output_min: 0, output_max: 5000", "output_min: 1000, output_max: 5000"),
+               {"controller.scaling.output_min", "without an offset parameter", "  scaling:"});
+  expect_error(replaced(kCmrac, "input_min: 0, input_max: 10", "input_min: 1, input_max: 10"),
+               {"controller.scaling.input_min", "without an offset parameter", "  scaling:"});
+  const Profile p = parse_profile(kBase + kCmrac, kFile, {});
+  const auto* c = std::get_if<control::CmracSecondOrderConfig<false>>(&p.controller.law);
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->robust.leakage.kind, control::LeakageKind::e_modification);
+  EXPECT_TRUE(c->robust.leakage_towards_start);
+  const std::string text = describe(p);
+  EXPECT_NE(text.find("leakage: {kind: e_modification, rate: 0.01}"), std::string::npos) << text;
+  const Profile q = parse_profile(
+      kBase + replaced(kCmrac, "    gamma: 0.4\n",
+                       "    gamma: 0.4\n    leakage: {kind: sigma, rate: 0.001, prior: [1, 0.8, 2, -2.8]}\n"),
+      kFile, {});
+  const auto* d = std::get_if<control::CmracSecondOrderConfig<false>>(&q.controller.law);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->robust.leakage.kind, control::LeakageKind::sigma);
+  EXPECT_FALSE(d->robust.leakage_towards_start);
+  EXPECT_DOUBLE_EQ(d->robust.leakage.prior(2), 2.0);
+  EXPECT_NE(describe(q).find("prior: [1, 0.8, 2, -2.8]"), std::string::npos) << describe(q);
+  const Profile off = parse_profile(
+      kBase + replaced(kCmrac, "    gamma: 0.4\n", "    gamma: 0.4\n    leakage: {kind: none}\n"), kFile, {});
+  EXPECT_EQ(std::get<control::CmracSecondOrderConfig<false>>(off.controller.law).robust.leakage.kind,
+            control::LeakageKind::none);
 }
 
 TEST(ControllerSection, WrongTypesChoicesAndListsAreRejected) {

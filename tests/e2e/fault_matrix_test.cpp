@@ -234,25 +234,30 @@ TEST(FaultMatrix, StuckLoadCell) {
   EXPECT_EQ(o.report().final_state, sup::State::fault);
 }
 
-TEST(FaultMatrix, LatchUpOfAWrongModelEndsInFaultWithinASecond) {
-  // Issue 8: the identifier's poles a few percent off the true ones
-  // (1.699 -> 1.72, -0.6996 -> -0.7196): the valve went to 10 V and stayed.
-  // With the profile's prior of that report (a structured prior about the true model; the
-  // profile's prior is identified from data now, docs/identification.md).
-  const Outcome o = run(kBrake, {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]",
-                                 "controller.identifier.p0={structured_prior: {equation_noise_sigma: 3.0e-4}}"},
-                        5);
+// A profile whose gain sign is wrong (a valve wired inverse-acting, written
+// as k_p_sign -1 with its bounds): the law drives the valve to a rail and the
+// error does not shrink. Issue 8's latch came from a wrong model frozen by
+// saturation; since issue 10 the identifier learns through saturation and
+// its estimates stay admissible, so that case no longer latches (below): a
+// sign error is what still does.
+const std::vector<std::string> kWrongSign{"controller.k_p_sign=-1",
+                                          "controller.robust.bounds={lower: [-20, -2, -50, -50], upper: [-0.05, 2, 50, 50]}",
+                                          "controller.start_at_certainty_equivalence=false",
+                                          "controller.theta0=[-0.4, 0, 0, 0]"};
+
+TEST(FaultMatrix, LatchUpOfAWrongSignEndsInFaultWithinASecond) {
+  const Outcome o = run(kBrake, kWrongSign, 5);
   const std::size_t i = o.log.first_with(sup::FaultClass::control_latch);
   ASSERT_LT(i, o.log.rows.size());
-  // The latch-up begins where the valve sits at 10 V with the torque above the model
-  // by more than the detector's 5 % of 5000 Nm; the fault 200 ticks (0.2 s) later.
-  // The detector's stretch: the ticks before i with the valve saturated and the error above 250 Nm.
+  // The detector's stretch: the ticks before i with the valve at a rail and |e_c| above its
+  // 5 % of 5000 Nm; the fault on the stretch's 200th tick (0.2 s).
   std::size_t latched_from = i;
-  while (latched_from > 0 && o.log.at(latched_from - 1, "saturated") == 1.0 && o.log.at(latched_from - 1, "e_c") > 250.0)
+  while (latched_from > 0 && o.log.at(latched_from - 1, "saturated") == 1.0 &&
+         std::abs(o.log.at(latched_from - 1, "e_c")) > 250.0)
     --latched_from;
   ASSERT_LT(latched_from, i);
   EXPECT_EQ(i - latched_from, 199u) << "the 200th tick of the stretch trips (t " << o.log.at(latched_from, "t") << ")";
-  EXPECT_LT(o.log.at(i, "t"), 1.2) << "the model goes wrong within the first second";
+  EXPECT_LT(o.log.at(i, "t"), 1.0) << "the wrong sign shows within the first second";
   expect_ramp_start_at(o.log, i, kBrakeSafe, kBrakeRange * 0.001);
   EXPECT_EQ(o.report().final_state, sup::State::fault);
   // Ramped to the safe value within the range / rate = 1 s, and held there.
@@ -260,25 +265,48 @@ TEST(FaultMatrix, LatchUpOfAWrongModelEndsInFaultWithinASecond) {
   for (std::size_t r = safe_from; r < o.log.rows.size(); ++r) ASSERT_DOUBLE_EQ(o.log.at(r, "u"), kBrakeSafe);
 }
 
+TEST(FaultMatrix, IssueEightsWrongModelNoLongerLatches) {
+  // Issue 8: the identifier's poles a few percent off the true ones (1.699 -> 1.72,
+  // -0.6996 -> -0.7196) with that report's tight structured prior: the valve went to
+  // 10 V within 10 ms and stayed. The robust defaults of issue 10 hold it.
+  const Outcome o = run(kBrake, {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]",
+                                 "controller.identifier.p0={structured_prior: {equation_noise_sigma: 3.0e-4}}"},
+                        5);
+  EXPECT_EQ(o.log.first_with(sup::FaultClass::control_latch), o.log.rows.size());
+  EXPECT_EQ(o.report().final_state, sup::State::running);
+  std::size_t saturated = 0;
+  double sq = 0.0;
+  for (std::size_t r = 0; r < o.log.rows.size(); ++r) {
+    saturated += o.log.at(r, "saturated") == 1.0;
+    if (o.log.at(r, "t") >= 2.0) sq += std::pow(o.log.at(r, "e_c"), 2);
+  }
+  EXPECT_LT(saturated, o.log.rows.size() / 100) << "at a rail on more than 1 % of the ticks";
+  // Measured 49.9 Nm (the nominal model: 10.0 Nm); the latch was ~2000 Nm.
+  EXPECT_LT(std::sqrt(sq / 3000.0), 100.0);
+}
+
 TEST(FaultMatrix, LatchUpHandedToTheFallbackPiIsRescued) {
-  const Outcome o = run(kBrake,
-                        {"controller.identifier.theta0=[1.72, -0.7196, 0.003194, -0.002584]",
-                         "controller.identifier.p0={structured_prior: {equation_noise_sigma: 3.0e-4}}",
-                         "supervisor.control_latch={reaction: fallback}",
-                         // The trials' PI grid's kp 0.005 V/Nm, T_i 0.05 s, on the same reference model.
-                         "supervisor.fallback={type: pi, kp: 0.005, ki_per_s: 0.1, tracking_time_s: 0.05, "
-                         "reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}}"},
-                        10);
+  std::vector<std::string> overrides = kWrongSign;
+  overrides.insert(overrides.end(),
+                   {"supervisor.control_latch={reaction: fallback}",
+                    // The trials' PI grid's kp 0.005 V/Nm, T_i 0.05 s, on the same reference model.
+                    "supervisor.fallback={type: pi, kp: 0.005, ki_per_s: 0.1, tracking_time_s: 0.05, "
+                    "reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}}"});
+  const Outcome o = run(kBrake, overrides, 10);
   const std::size_t i = o.log.first_with(sup::FaultClass::control_latch);
   ASSERT_LT(i, o.log.rows.size());
   EXPECT_EQ(o.log.state(i), sup::State::fault);
   // The fallback drives from the detection tick: bumpless (blend) from the applied value.
   EXPECT_LE(std::abs(o.log.at(i, "u") - o.log.at(i - 1, "u")), kBrakeRange / kBrakeBlend + 1e-12);
-  // Never a run at full load to the end: the last 4 s track the staircase within 10 % of its span.
+  // Never a run at a rail to the end: the last 4 s track the staircase within 10 % of its span.
   const std::size_t end = o.log.rows.size() - 1;
-  double worst = 0.0;
-  for (std::size_t r = end - 2000; r <= end; ++r) worst = std::max(worst, o.log.at(r, "u"));
+  double worst = 0.0, least = 10.0;
+  for (std::size_t r = end - 2000; r <= end; ++r) {
+    worst = std::max(worst, o.log.at(r, "u"));
+    least = std::min(least, o.log.at(r, "u"));
+  }
   EXPECT_LT(worst, 9.5);
+  EXPECT_GT(least, 0.5);
   double sq = 0.0;
   for (std::size_t r = end - 3999; r <= end; ++r) sq += std::pow(o.log.at(r, "y") - o.log.at(r, "r"), 2);
   EXPECT_LT(std::sqrt(sq / 4000.0), 500.0);
@@ -295,7 +323,11 @@ TEST(FaultMatrix, ParametersPinnedAtTheirBounds) {
                         4);
   const std::size_t i = o.log.first_with(sup::FaultClass::control_pinned);
   ASSERT_LT(i, o.log.rows.size());
-  EXPECT_NEAR(o.log.at(i, "t"), 1.0, 0.1);
+  // The start is bumpless (y_m(0) = y(0)): k reaches its bound once the error has grown.
+  std::size_t pinned_from = 0;
+  while (pinned_from < i && o.log.at(pinned_from, "k") < 0.5) ++pinned_from;
+  ASSERT_LT(pinned_from, i);
+  EXPECT_NEAR(o.log.at(i, "t") - o.log.at(pinned_from, "t"), 1.0, 0.1);
   expect_ramp_start_at(o.log, i, kBrakeSafe, kBrakeRange * 0.001);
 }
 

@@ -52,6 +52,15 @@ TEST(SecondOrderConfigValidation, DefaultsOfTheWaterBrakeAreAccepted) {
     EXPECT_NO_THROW(CmracSecondOrder<false>(test::water_brake_cmrac_robust(kind)));
 }
 
+TEST(SecondOrderConfigValidation, PoleRadiusOfTheAdmissibleEstimates) {
+  cmrac_rejects([](auto& c) { c.pole_radius_max = 1.0; }, "pole_radius_max must be in (0, 1)");
+  cmrac_rejects([](auto& c) { c.pole_radius_max = 0.0; }, "pole_radius_max must be in (0, 1)");
+  auto seed = test::water_brake_cmrac_robust();
+  seed.form = AdaptationForm::seed;
+  seed.pole_radius_max = 2.0;  // the seed form projects nothing: the field is not read
+  EXPECT_NO_THROW(CmracSecondOrder<false> m(seed));
+}
+
 TEST(SecondOrderConfigValidation, CommonFields) {
   mrac_rejects([](auto& c) { c.reference_model.a_m2 = 1.5; }, "reference_model");
   mrac_rejects([](auto& c) { c.k_p_sign = 0.5; }, "k_p_sign must be +1 or -1");

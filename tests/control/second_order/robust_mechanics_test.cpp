@@ -108,6 +108,7 @@ TEST(SecondOrderRobustLaw, SigmaLeakagePullsTowardsThePrior) {
   cfg.robust.leakage.kind = LeakageKind::sigma;
   cfg.robust.leakage.rate = 0.1;
   cfg.robust.leakage.prior = Theta::Zero();
+  cfg.robust.leakage_towards_start = false;  // the default replaces the prior by theta0
   const MracSecondOrder<false> c(cfg);
   auto s = c.initial_state(0.5, 0.4, 0.5);
   c.step(s, {0.5, 0.6, 0.4, false, true});
@@ -151,7 +152,12 @@ TEST(SecondOrderCmracRobust, IndirectStepWithUnitGainJumpsToCertaintyEquivalence
   EXPECT_NEAR(s.telemetry.closed_loop_errors[kThetaK], test::seed_water_brake_per_unit().b1 * 0.3, 1e-7);
 }
 
-TEST(SecondOrderCmracRobust, FreezesOnLostExcitationAndHoldsEstimatesOnOperatorFreeze) {
+// Adaptation disabled (the supervisor's refill after a gap, whose regressors
+// span it; later the operator's freeze): both steps and the identifier hold,
+// since the block's data are not the plant's (issue 8: a 0.5 s dropout
+// collapsed the gain estimate by 95 %). Saturation does not hold the
+// identifier (it is told the applied u): see RobustDefaults.
+TEST(SecondOrderCmracRobust, FreezesOnLostExcitationAndOnAHeldBlockTheIdentifierHoldsToo) {
   auto cfg = exact_cmrac();
   cfg.identifier.min_excitation_ratio = 0.99;  // a constant regressor never reaches it
   cfg.identifier.rls.excitation.eval_every = 1;
