@@ -56,6 +56,29 @@ CmracFirstOrder<HasOffset>::CmracFirstOrder(const Config& c)
         law_.to_engineering(certainty_equivalence<HasOffset>(arx0, c.law.reference_model, law_.model_offset()));
   }
   validate();
+  if (law_.robust()) {
+    if (!(c.pole_radius_max > 0.0 && c.pole_radius_max < 1.0))
+      reject("pole_radius_max must be in (0, 1): the pole estimate is kept stable with a margin, got " +
+             num(c.pole_radius_max));
+    // What is known of the plant, in law coordinates (the pole is the same in
+    // every unit): a stable pole with a margin, b^ on its known side within
+    // [b_abs_min, b_abs_max]. Refused here if the limits contradict each other.
+    ident::ArxAdmissibleSpec spec;
+    spec.enabled = true;
+    spec.pole_radius_max = c.pole_radius_max;
+    spec.gain_sign = law_.sign() > 0 ? 1 : -1;
+    spec.gain_abs_min = b_min_law_;
+    spec.gain_abs_max = b_max_law_;
+    try {
+      admissible_set_ = ident::arx_admissible_set<1, 1, HasOffset>(spec);
+    } catch (const std::invalid_argument& e) {
+      reject(std::string("pole_radius_max / law.plant: ") + e.what());
+    }
+    const Params arx0 = units.arx_to_law(initial_estimate(c.identifier));
+    if (!admissible_set_.contains(arx0, 1e-12 * (1.0 + arx0.cwiseAbs().maxCoeff())))
+      reject("identifier theta0 must lie in the admissible set: |theta0[0]| (the pole -a_p) <= pole_radius_max = " +
+             num(c.pole_radius_max) + " and theta0[1] (b_p) on plant.b_sign's side within [b_abs_min, b_abs_max]");
+  }
 }
 
 template <bool HasOffset>
@@ -102,6 +125,19 @@ typename CmracFirstOrder<HasOffset>::State CmracFirstOrder<HasOffset>::initial_s
 }
 
 template <bool HasOffset>
+bool CmracFirstOrder<HasOffset>::project_estimate(State& s) const {
+  // The estimate onto the admissible set in the metric of P^-1 (all of its
+  // entries move, by their correlation with the ones that left the set).
+  const ident::ProjectionResult r = identifier_.project(s.identifier, admissible_set_);
+  // b^ exactly inside its bounds: the set's tolerance (and the solver's
+  // rounding) can leave it past a bound by ~1e-13, and if the solver gave up
+  // (its iteration cap) b^ is at least put on its known side. Inside them
+  // this does nothing.
+  const bool clipped = project_gain_estimate(s);
+  return r.projected || clipped;
+}
+
+template <bool HasOffset>
 bool CmracFirstOrder<HasOffset>::project_gain_estimate(State& s) const {
   Params& arx = identifier_.theta(s.identifier);
   const double sgn = law_.sign();
@@ -123,12 +159,20 @@ bool CmracFirstOrder<HasOffset>::project_gain_estimate(State& s) const {
   return true;
 }
 
+// Whether the estimate may enter the certainty-equivalence step, and if not
+// why (the run summary counts each reason): not before the warm-up, not from
+// an estimate the admissible-set projection had to move (a fit that wanted an
+// unstable pole or the wrong gain is not a model to match), and not when the
+// matching parameters contradict law.bounds.
 template <bool HasOffset>
-bool CmracFirstOrder<HasOffset>::usable(const State& s, const Params& arx, bool b_at_bound) const {
-  if (b_at_bound || !arx.allFinite() || s.identifier_updates < config_.indirect_warmup_updates) return false;
+IndirectStep CmracFirstOrder<HasOffset>::indirect_gate(const State& s, const Params& arx, bool b_at_bound) const {
+  if (s.identifier_updates < config_.indirect_warmup_updates) return IndirectStep::skipped_warmup;
+  if (!arx.allFinite()) return IndirectStep::skipped_nonfinite;
+  if (b_at_bound) return IndirectStep::skipped_at_bound;
   const Params ce = law_.to_engineering(
       certainty_equivalence<HasOffset>(arx, law_.config().reference_model, law_.model_offset()));
-  return ce.allFinite() && law_.config().bounds.contains(ce);
+  if (!ce.allFinite()) return IndirectStep::skipped_nonfinite;
+  return law_.config().bounds.contains(ce) ? IndirectStep::taken : IndirectStep::skipped_outside;
 }
 
 template <bool HasOffset>
@@ -161,6 +205,7 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
   const auto& units = law_.units();
   const bool robust = law_.robust();
   ControlTelemetry& t = s.telemetry;
+  t.indirect = IndirectStep::not_due;
   if (!law_.finite(in)) return law_.reject_tick(s.law, t);
   t.flags = 0;
   const bool have_previous = s.law.ticks > 0;
@@ -183,7 +228,7 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
       t.flags |= kIdentifierSkipped;
     }
     if (std::isfinite(r.prediction_error)) t.e_i = -units.error_to_engineering(r.prediction_error);  // (2.19)
-    if (robust && project_gain_estimate(s)) {
+    if (robust && project_estimate(s)) {
       b_at_bound = true;
       t.flags |= kProjected;
     }
@@ -208,7 +253,8 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
     // A limited actuator holds the direct step only (law.saturation).
     t.adaptation_error = law_.adapt(s.law, in, e_c, frozen, Params::Zero(), t.flags);
     if (have_previous && !frozen && s.law.block_end) {  // theta is held within a block
-      if (usable(s, arx, b_at_bound)) {
+      t.indirect = indirect_gate(s, arx, b_at_bound);
+      if (t.indirect == IndirectStep::taken) {
         indirect_step(s, arx, t.flags);
       } else {
         t.flags |= kIndirectSkipped;

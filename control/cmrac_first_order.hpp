@@ -26,6 +26,7 @@
 #include "control/controller_io.hpp"
 #include "control/first_order_law.hpp"
 #include "control/plant_identifier.hpp"
+#include "ident/arx_admissible_set.hpp"
 
 namespace cmracd::control {
 
@@ -43,6 +44,12 @@ struct CmracFirstOrderConfig {
   // Start at the certainty-equivalence parameters of the identifier's
   // initial estimate instead of law.theta0.
   bool start_at_certainty_equivalence = false;
+  // Robust form: the identifier's pole estimate -a^ is projected into
+  // |-a^| <= pole_radius_max (per identifier sample) with b^'s bounds: an
+  // RLS fit on a plant with unmodelled dynamics finds -a^ ~ 1.01-1.1 and the
+  // certainty-equivalence step then pulls the gain there (issue 10). 0.9999
+  // admits time constants up to 1e4 samples (2500 s on the heater).
+  double pole_radius_max = 0.9999;
 };
 
 template <bool HasOffset = false>
@@ -82,8 +89,9 @@ class CmracFirstOrder {
  private:
   static typename Identifier::Config identifier_in_law_units(const Config& c, const FirstOrderUnits<HasOffset>& u);
   void validate() const;
-  bool project_gain_estimate(State& s) const;
-  bool usable(const State& s, const Params& arx, bool b_at_bound) const;
+  bool project_estimate(State& s) const;       // onto admissible_set_; true if moved
+  bool project_gain_estimate(State& s) const;  // b^ alone, the fallback of an inexact projection
+  IndirectStep indirect_gate(const State& s, const Params& arx, bool b_at_bound) const;
   void indirect_step(State& s, const Params& arx, std::uint32_t& flags) const;
   void couple(State& s, const Params& theta_before, const Params& e_cl) const;
 
@@ -91,6 +99,7 @@ class CmracFirstOrder {
   FirstOrderDirectLaw<HasOffset> law_;
   Identifier identifier_;
   Params theta0_eng_;
+  ident::AdmissibleSet<kN> admissible_set_{};  // robust form: what is known of [-a^, b^ (, c^)]
   double b_min_law_ = 0.0;  // |b^| bounds in law coordinates
   double b_max_law_ = 0.0;
 };

@@ -22,25 +22,19 @@ namespace {
 // Measured on the commit named in docs/control.md ("Robustness against a tuned PI").
 // (--set = the case's wrong initial model, refused by the profile's own bounds)
 const std::set<std::string> kFailing = {
-    // Every heater case: the RLS estimate of the pole leaves the unit circle in the
-    // first seconds (-a^_p 1.0015-1.030, 3-169 ticks), no admissible set yet. Besides:
-    "Heater_Nominal_FiniteAdmissibleBounded",                // admissible only (3 ticks, -a^_p 1.011 at 4.5 s); RMS 0.107 degC
-    "Heater_FastPolePair_CrossoverSine_RmsLe2xNominal",      // RMS 4.58 x nominal (0.286 against 0.062 degC)
-    "Heater_Resonance_CrossoverSine_RmsLe2xNominal",         // RMS 12.7 x nominal (0.792 against 0.062 degC)
-    "Heater_InitialModelPolesOff1pct_RmsLe1p5xNominal",      // admissible only; RMS 1.01 x
+    // Heater (CMRAC-1, RLS): the estimates stay admissible since the pole estimate
+    // is projected into |-a^_p| <= 0.9999 (issue 10); what still fails:
+    "Heater_FastPolePair_CrossoverSine_RmsLe2xNominal",      // RMS 2.64 x nominal (0.096 against 0.036 degC; the PI's 2.67)
+    "Heater_Resonance_CrossoverSine_RmsLe2xNominal",         // RMS 18.4 x nominal (0.671 against 0.036 degC; the PI's 2.24)
     "Heater_InitialModelPolesOff5pct_RmsLe1p5xNominal",      // --set refused: b_p 0.347 > b_abs_max 0.2
-    "Heater_InitialModelGainHalf_RmsLe1p5xNominal",          // admissible only; RMS 1.00 x
-    "Heater_InitialModelGainDouble_RmsLe1p5xNominal",        // admissible only; RMS 1.00 x
-    "Heater_GainStepHalf_RecoveredWithin3Tau",               // never recovered (window RMS 1.85 against 0.169 degC at 3 tau)
-    "Heater_GainStepDouble_RecoveredWithin3Tau",             // never recovered (window RMS 2.47 against 0.065 degC at 3 tau)
-    "Heater_GainDriftToHalf_RmsLe2xNominal",                 // RMS 6.84 x nominal
-    "Heater_GainDriftToDouble_RmsLe2xNominal",               // RMS 12.1 x nominal
-    "Heater_ColouredNoise_RmsLeNominalPlusSigma",            // admissible only; +0.22 sigma
-    "Heater_ActuatorLag_RmsLe2xNominal",                     // RMS 3.81 x nominal
-    "Heater_ActuatorDelay_RmsLe2xNominal",                   // admissible only; RMS 1.98 x
-    "WaterBrake_FastPolePair_CrossoverSine_RmsLe2xNominal",  // RMS 69.6 x nominal (95.9 against 1.38 Nm), 10.3 % of ticks on a rail
-    "WaterBrake_Resonance_CrossoverSine_RmsLe2xNominal",     // RMS 3.66 x nominal (5.03 against 1.38 Nm)
-    "WaterBrake_InitialModelPolesOff1pct_RmsLe1p5xNominal",  // RMS 45.3 x nominal (100 against 2.2 Nm); indirect step skipped on all 1500 updates
+    "Heater_GainStepHalf_RecoveredWithin3Tau",               // never recovered (run RMS 0.755 degC; no change detection yet)
+    "Heater_GainStepDouble_RecoveredWithin3Tau",             // never recovered (run RMS 1.07 degC)
+    "Heater_GainDriftToHalf_RmsLe2xNominal",                 // RMS 6.25 x nominal
+    "Heater_GainDriftToDouble_RmsLe2xNominal",               // RMS 7.75 x nominal
+    "Heater_ActuatorLag_RmsLe2xNominal",                     // RMS 3.04 x nominal
+    "WaterBrake_FastPolePair_CrossoverSine_RmsLe2xNominal",  // RMS 69.6 x nominal (95.9 against 1.38 Nm), on a rail (the PI too)
+    "WaterBrake_Resonance_CrossoverSine_RmsLe2xNominal",     // RMS 3.65 x nominal (5.03 against 1.38 Nm)
+    "WaterBrake_InitialModelPolesOff1pct_RmsLe1p5xNominal",  // RMS 54 x nominal (119 against 2.2 Nm)
     "WaterBrake_InitialModelPolesOff5pct_RmsLe1p5xNominal",  // --set refused: its certainty-equivalence theta outside robust.bounds
     "WaterBrake_ActuatorLag_RmsLe2xNominal",                 // RMS 3.23 x nominal (7.12 against 2.21 Nm)
 };
