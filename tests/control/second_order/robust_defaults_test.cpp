@@ -177,21 +177,11 @@ TEST(SecondOrderScaling, ShiftedRangeWithoutOffsetIsRefusedWithTheRuleAndTheFix)
 // robust_mechanics_test's OneAugmentedErrorStepByHand: eps = 0.05, m^2 = 1.9125,
 // zeta = [0.5, 0.4, 0.5, 0.5]; leakage -nu |eps| / m (theta - prior), nu = 0.2, prior 0.
 TEST(SecondOrderLeakage, EModificationIsNormalizedByM) {
-  MracSecondOrderConfig<false> c;
-  c.form = AdaptationForm::robust;
-  c.reference_model = test::model_from_poles(0.5, 0.8, 0.0);
-  c.theta0 << 0.2, 0.25, 0.1, 0.2;
-  c.robust.gamma = 0.5;
-  c.robust.rho_min = 0.1;
-  c.robust.rho_max = 2.0;
-  c.robust.box.lower << 0.01, -10, -10, -10;
-  c.robust.box.upper << 10, 10, 10, 10;
+  MracSecondOrderConfig<false> c = test::unit_mrac_robust();
   c.robust.leakage.kind = LeakageKind::e_modification;
   c.robust.leakage.rate = 0.2;
   c.robust.leakage_towards_start = false;
   c.robust.leakage.prior = Theta::Zero();
-  c.rho0 = 1.0;
-  c.gamma_rho = 0.5;
   const MracSecondOrder<false> law(c);
   auto s = law.initial_state(0.5, 0.4, 0.5);
   law.step(s, {0.5, 0.6, 0.4, false, true});

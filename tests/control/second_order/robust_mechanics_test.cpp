@@ -15,21 +15,7 @@ namespace {
 
 using Theta = SecondOrderTheta<false>;
 
-// Identity scaling (per unit = raw over [0, 1]); W_m with b_m0 = 0, unity DC gain.
-MracSecondOrderConfig<false> unit_mrac() {
-  MracSecondOrderConfig<false> c;
-  c.form = AdaptationForm::robust;
-  c.reference_model = test::model_from_poles(0.5, 0.8, 0.0);
-  c.theta0 << 0.2, 0.25, 0.1, 0.2;
-  c.robust.gamma = 0.5;
-  c.robust.rho_min = 0.1;
-  c.robust.rho_max = 2.0;
-  c.robust.box.lower << 0.01, -10, -10, -10;
-  c.robust.box.upper << 10, 10, 10, 10;
-  c.rho0 = 1.0;
-  c.gamma_rho = 0.5;
-  return c;
-}
+MracSecondOrderConfig<false> unit_mrac() { return test::unit_mrac_robust(); }
 
 // At equilibrium y0 = r0 = 0.5, u0 = 0.4 (b_m0 = 0: omega1 = u(t-1), omega2 = y(t-1)):
 //   zeta = W_m [r, omega1, omega2, y] = [0.5, 0.4, 0.5, 0.5], u_f = 0.4, y_m = 0.5.

@@ -27,6 +27,24 @@ inline control::SecondOrderReferenceModel model_from_poles(double p1, double p2,
   return m;
 }
 
+// A hand-checkable robust MRAC-2: identity scaling (per unit = raw over
+// [0, 1]), W_m with b_m0 = 0 and unity DC gain, the library's leakage
+// (e-modification towards the start: nothing on a first step from theta0).
+inline control::MracSecondOrderConfig<false> unit_mrac_robust() {
+  control::MracSecondOrderConfig<false> c;
+  c.form = control::AdaptationForm::robust;
+  c.reference_model = model_from_poles(0.5, 0.8, 0.0);
+  c.theta0 << 0.2, 0.25, 0.1, 0.2;
+  c.robust.gamma = 0.5;
+  c.robust.rho_min = 0.1;
+  c.robust.rho_max = 2.0;
+  c.robust.box.lower << 0.01, -10, -10, -10;
+  c.robust.box.upper << 10, 10, 10, 10;
+  c.rho0 = 1.0;
+  c.gamma_rho = 0.5;
+  return c;
+}
+
 inline constexpr double kWaterBrakeModelTauS = 0.1;  // dominant time constant of W_m
 
 inline control::SecondOrderReferenceModel water_brake_reference_model() {
