@@ -72,24 +72,27 @@ controller:
     lambda: 0.95              # per 20-ms adaptation block: memory ~0.4 s
     # theta0, p0: identified, not the sim's true model (issue 10, item 7; docs/identification.md,
     # "Commissioning a profile's prior"); regenerate with scripts/identify.sh profile-prior.
-    # [-a_p1, -a_p2, k_p, k_p b_p0] per unit over 0-5000 Nm, 0-10 V. The block means lose the
-    # fast pole's detail (0.730 here, the sim's is 0.700): a start 4 % off that the identifier corrects.
+    # [-a_p1, -a_p2, k_p, k_p b_p0] per unit over 0-5000 Nm, 0-10 V. Identified on the record's
+    # 1-ms regression (--decimation 1): the identifier's 20-ms block means fit the same 1-ms ARX
+    # (y = phi^T theta holds for means), but they smear the 3 ms mode: --decimation 20 put the fast
+    # pole at 0.730 (the sim's 0.700), the certainty-equivalence feedback gains at ~11 (not ~2) and
+    # the valve's RMS step at 0.30 V per tick (0.07 V from this prior).
     # s_e = 3e-4 is the loop's update noise (~3 sigma_v / M, sigma_v = 0.2 % FS, M = 20), not the
-    # record's: that quiet record would give a prior 5e4 times looser. --pole-sigma 3e-5, not the
+    # record's: that quiet record (6e-6) would give a prior 2500 times looser. --pole-sigma 3e-5, not the
     # tool's 0.01: with this identifier a looser pole prior lets the gain doubling be absorbed by
-    # the poles (measured from 40 s of the doubling, true RMS error: 1.45 Nm here, 4.8 at 1e-4,
+    # the poles (measured from 40 s of the doubling, true RMS error: 1.19 Nm here (1.45 with --decimation 20), 4.8 at 1e-4,
     # 19 at 1e-3, 27 at 0.01; docs/identification.md).
     # From data/water_brake_prbs.csv by
-    #   cmracd-ident --profile-prior --output-range 0,5000 --input-range 0,10 --decimation 20 --equation-noise-sigma 3e-4 --pole-sigma 3e-5 data/water_brake_prbs.csv
-    # Batch LS on 399 means of 20 ticks (8000 samples), per unit y / 5000, u / 10: poles 0.9980047226, 0.7296464741, DC gain 1.016122885 (per unit); residual of one update 1.264052478e-06.
-    # sd from the data: 0.004922391382, 0.004912094984, 1.177236575e-05, 1.241366199e-05; floor (docs/identification.md): gain x(1 +- 1), each pole +- 3e-05.
+    #   cmracd-ident --profile-prior --output-range 0,5000 --input-range 0,10 --decimation 1 --equation-noise-sigma 3e-4 --pole-sigma 3e-5 data/water_brake_prbs.csv
+    # Batch LS on 7998 means of 1 ticks (8000 samples), per unit y / 5000, u / 10: poles 0.9979911285, 0.7007404165, DC gain 1.016167002 (per unit); residual of one update 5.994355076e-06.
+    # sd from the data: 0.001136492588, 0.001133227049, 1.004272315e-06, 3.310429503e-06; floor (docs/identification.md): gain x(1 +- 1), each pole +- 3e-05.
     # P0 = (C_data + C_floor) / s_e^2, s_e = 0.0003 (given).
-    theta0: [1.727651197, -0.728190627, 0.003160264059, -0.002612136594]
+    theta0: [1.698731545, -0.699332719, 0.003193469165, -0.00258257593]
     p0:
-      matrix: [269.2415215, -268.67564, -0.2510020518, -0.3213465465,
-               -268.67564, 268.1116967, 0.2504734558, 0.3206484349,
-               -0.2510020518, 0.2504734558, 110.9711947, -91.72368477,
-               -0.3213465465, 0.3206484349, -91.72368477, 75.81568547]
+      matrix: [14.37128237, -14.3270297, -0.002074658169, -0.03987919114,
+               -14.3270297, 14.28379863, 0.002065131691, 0.0397609862,
+               -0.002074658169, 0.002065131691, 113.3138481, -91.63751929,
+               -0.03987919114, 0.0397609862, -91.63751929, 74.10788228]
   robust:
     gamma: 0.4
     rho_min: 0.05

@@ -66,13 +66,16 @@ TEST_P(ShippedProfile, PriorIsWhatTheCommandPrintsFromTheShippedData) {
   ASSERT_EQ(controller["form"].as<std::string>(), "robust");
   const YAML::Node id = controller["identifier"];
   ASSERT_EQ(id["kind"].as<std::string>(), "rls");
-  // The scaling and block length the prior was computed for are the profile's.
+  // The scaling the prior was computed for is the profile's; the regression is
+  // the record's finest (--decimation 1): the identifier's block means fit the
+  // same 1-ms ARX, and a coarser batch smears the fast pole (docs/identification.md).
   const YAML::Node scaling = controller["scaling"];
   EXPECT_EQ(o.prior.scaling.output_min, scaling["output_min"].as<double>());
   EXPECT_EQ(o.prior.scaling.output_max, scaling["output_max"].as<double>());
   EXPECT_EQ(o.prior.scaling.input_min, scaling["input_min"].as<double>());
   EXPECT_EQ(o.prior.scaling.input_max, scaling["input_max"].as<double>());
-  EXPECT_EQ(o.prior.decimation, controller["robust"]["adaptation_decimation"].as<int>());
+  EXPECT_EQ(o.prior.decimation, 1);
+  EXPECT_GE(controller["robust"]["adaptation_decimation"].as<int>(), 1);
   const std::vector<double> theta0 = id["theta0"].as<std::vector<double>>();
   const std::vector<double> matrix = id["p0"]["matrix"].as<std::vector<double>>();
   ASSERT_EQ(theta0.size(), 4u);

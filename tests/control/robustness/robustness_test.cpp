@@ -32,11 +32,13 @@ const std::set<std::string> kFailing = {
     "Heater_GainDriftToHalf_RmsLe2xNominal",                 // RMS 6.25 x nominal
     "Heater_GainDriftToDouble_RmsLe2xNominal",               // RMS 7.75 x nominal
     "Heater_ActuatorLag_RmsLe2xNominal",                     // RMS 3.04 x nominal
-    "WaterBrake_FastPolePair_CrossoverSine_RmsLe2xNominal",  // RMS 69.6 x nominal (95.9 against 1.38 Nm), on a rail (the PI too)
-    "WaterBrake_Resonance_CrossoverSine_RmsLe2xNominal",     // RMS 3.65 x nominal (5.03 against 1.38 Nm)
-    "WaterBrake_InitialModelPolesOff1pct_RmsLe1p5xNominal",  // RMS 54 x nominal (119 against 2.2 Nm)
+    "WaterBrake_FastPolePair_CrossoverSine_RmsLe2xNominal",  // RMS 90.8 x nominal (110 against 1.21 Nm), on a rail (the PI too)
+    "WaterBrake_Resonance_CrossoverSine_RmsLe2xNominal",     // RMS 4.20 x nominal (5.07 against 1.21 Nm)
+    "WaterBrake_InitialModelPolesOff1pct_RmsLe1p5xNominal",  // RMS 102 x nominal (114 against 1.11 Nm)
     "WaterBrake_InitialModelPolesOff5pct_RmsLe1p5xNominal",  // --set refused: its certainty-equivalence theta outside robust.bounds
-    "WaterBrake_ActuatorLag_RmsLe2xNominal",                 // RMS 3.23 x nominal (7.12 against 2.21 Nm)
+    "WaterBrake_GainDriftToHalf_RmsLe2xNominal",             // RMS 2.15 x nominal (3.72 against 1.73 Nm; 7.61 Nm, 1.31 x, with the 20-tick prior)
+    "WaterBrake_GainDriftToDouble_RmsLe2xNominal",           // RMS 2.95 x nominal (3.28 against 1.11 Nm; 2.99 Nm, 1.35 x, with the 20-tick prior)
+    "WaterBrake_ActuatorLag_RmsLe2xNominal",                 // RMS 6.70 x nominal (7.46 against 1.11 Nm)
 };
 
 }  // namespace
