@@ -61,9 +61,14 @@ LoopResult run(const Controller& c, const ident::SecondOrderPlant& p, const Thet
   return out;
 }
 
-void report(const char* what, const LoopResult& r) {
+// Reports the loop, then: finite, the tracking error down to 5 % of its start,
+// and theta within theta_bound of theta* (relative, see LoopResult).
+void expect_converged(const char* what, const LoopResult& r, double theta_bound) {
   std::cout << "[ " << what << " ] RMS e_c first 2000 ticks " << r.rms_early << ", last 2000 " << r.rms_late
             << ", theta error " << r.theta_error << "\n";
+  ASSERT_TRUE(r.finite) << what;
+  EXPECT_LT(r.rms_late, 0.05 * r.rms_early) << what;
+  EXPECT_LT(r.theta_error, theta_bound) << what;
 }
 
 template <class Config>
@@ -113,46 +118,34 @@ TEST(SecondOrderClosedLoop, NegativePlantGainMrac) {
   const Theta ts = matching_theta<false>(plant(k_p), kModelNoZero);
   ASSERT_LT(ts(kThetaK), 0.0);  // sgn(k*) = sgn(k_m) sgn(k_p) = -1
   const auto r = run(mrac(kModelNoZero, k_p), plant(k_p), ts, 200000);  // the direct law alone is slower
-  report("MRAC-2 robust, k_p = -0.5", r);
-  ASSERT_TRUE(r.finite);
-  EXPECT_LT(r.rms_late, 0.05 * r.rms_early);
-  EXPECT_LT(r.theta_error, 0.1);
+  expect_converged("MRAC-2 robust, k_p = -0.5", r, 0.1);
 }
 
 TEST(SecondOrderClosedLoop, NegativePlantGainCmrac) {
   const double k_p = -0.5;
   const Theta ts = matching_theta<false>(plant(k_p), kModelNoZero);
   const auto r = run(cmrac(kModelNoZero, k_p), plant(k_p), ts);
-  report("CMRAC-2 robust, k_p = -0.5", r);
-  ASSERT_TRUE(r.finite);
-  EXPECT_LT(r.rms_late, 0.05 * r.rms_early);
-  EXPECT_LT(r.theta_error, 0.02);
+  expect_converged("CMRAC-2 robust, k_p = -0.5", r, 0.02);
 }
 
 TEST(SecondOrderClosedLoop, ModelZeroMrac) {
   const double k_p = 0.5;
   const Theta ts = matching_theta<false>(plant(k_p), kModelWithZero);
   const auto r = run(mrac(kModelWithZero, k_p), plant(k_p), ts, 200000);
-  report("MRAC-2 robust, b_m0 = 0.3", r);
-  ASSERT_TRUE(r.finite);
-  EXPECT_LT(r.rms_late, 0.05 * r.rms_early);
   // The direct law alone does not bring theta to theta* here: its tracking error
   // goes on shrinking (x0.004 at 800 000 ticks) while theta stays 12-15 % off
   // (0.129 at 200 000 ticks, 0.148 at 800 000; 0.118 without the default
   // e-modification): weakly excited directions of the square wave. What a wrong
   // b_m0 term does (divergence or a settled error) is what this loop catches;
   // the CMRAC below, whose identifier sees the plant, is held to 2 %.
-  EXPECT_LT(r.theta_error, 0.2);
+  expect_converged("MRAC-2 robust, b_m0 = 0.3", r, 0.2);
 }
 
 TEST(SecondOrderClosedLoop, ModelZeroCmrac) {
   const double k_p = 0.5;
   const Theta ts = matching_theta<false>(plant(k_p), kModelWithZero);
   const auto r = run(cmrac(kModelWithZero, k_p), plant(k_p), ts);
-  report("CMRAC-2 robust, b_m0 = 0.3", r);
-  ASSERT_TRUE(r.finite);
-  EXPECT_LT(r.rms_late, 0.05 * r.rms_early);
-  EXPECT_LT(r.theta_error, 0.02);
+  expect_converged("CMRAC-2 robust, b_m0 = 0.3", r, 0.02);
 }
 
 TEST(SecondOrderClosedLoop, NegativeGainAndModelZeroSeedCmrac) {
@@ -170,10 +163,7 @@ TEST(SecondOrderClosedLoop, NegativeGainAndModelZeroSeedCmrac) {
   c.identifier.rls.p0 = 100.0 * ident::Matrix<4>::Identity();
   c.seed.gamma = 0.05;
   const auto r = run(CmracSecondOrder<false>(c), plant(k_p), ts);
-  report("CMRAC-2 seed, k_p = -0.5, b_m0 = 0.3", r);
-  ASSERT_TRUE(r.finite);
-  EXPECT_LT(r.rms_late, 0.05 * r.rms_early);
-  EXPECT_LT(r.theta_error, 0.02);
+  expect_converged("CMRAC-2 seed, k_p = -0.5, b_m0 = 0.3", r, 0.02);
 }
 
 }  // namespace
