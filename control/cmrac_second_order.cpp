@@ -223,7 +223,7 @@ std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
     if (res.status != ident::UpdateStatus::applied) flags |= kIdentifierSkipped;
     if (std::isfinite(res.prediction_error)) s.e_i = -res.prediction_error;
   }
-  // The admissible set of the estimates (to be replaced by the identifier's own projection).
+  // The estimates onto their admissible set (build_admissible_set(), project_estimate()).
   const bool at_bound = project_estimate(s);
   if (at_bound) flags |= kProjected;
   const auto p = plant_from_estimate<HasOffset>(identifier_.theta(s.identifier));
