@@ -16,5 +16,6 @@ cmracd_add_test(ident_batch_tests
   SOURCES
     batch_arx_test.cpp
     batch_iv_test.cpp
+    riv_batch_equivalence_test.cpp
   LIBS cmracd_ident)
 
