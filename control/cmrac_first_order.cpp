@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "control/first_order_identifier_units.hpp"
+
 namespace cmracd::control {
 
 namespace {
@@ -28,19 +30,8 @@ auto initial_estimate(const IdentifierConfig& c) {
 template <bool HasOffset>
 typename CmracFirstOrder<HasOffset>::Identifier::Config CmracFirstOrder<HasOffset>::identifier_in_law_units(
     const Config& c, const FirstOrderUnits<HasOffset>& u) {
-  typename Identifier::Config ic = c.identifier;
-  if (c.law.form == AdaptationForm::seed) return ic;  // raw units
-  // The same estimator in per-unit coordinates: an affine map of the
-  // estimate, and P transformed as the covariance of that map (J P J^T).
-  const auto symmetric = [](const typename FirstOrderUnits<HasOffset>::Jacobian& p) {
-    return typename FirstOrderUnits<HasOffset>::Jacobian(0.5 * (p + p.transpose()));
-  };
-  ic.rls.theta0 = u.arx_to_law(ic.rls.theta0);
-  ic.rls.p0 = symmetric(u.covariance_to_law(ic.rls.p0));
-  ic.riv.theta0 = u.arx_to_law(ic.riv.theta0);
-  ic.riv.p0 = u.covariance_to_law(ic.riv.p0);
-  ic.sl.theta0 = u.arx_to_law(ic.sl.theta0);
-  return ic;
+  if (c.law.form == AdaptationForm::seed) return c.identifier;  // raw units
+  return identifier_config_to_law<HasOffset>(c.identifier, u);
 }
 
 template <bool HasOffset>
@@ -211,7 +202,13 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
   const bool have_previous = s.law.ticks > 0;
 
   // 1. The applied u(t-1) and y(t-1) into the identifier; RIV's external
-  //    instruments are the noise-free y_m(t-1) and r(t-1).
+  //    instruments are the noise-free y_m(t-1) and r(t-1), both scaled as
+  //    outputs. r stands in u's slot, so the engineering estimator this equals
+  //    is RIV fed r' = m_u + (S_u / S_y)(r - m_y) there
+  //    (first_order_identifier_units.hpp). Scaling r as an input instead is
+  //    the same IV solution but not the same recursion: measured, the heater's
+  //    CMRAC-RIV then lost its estimate (0.39 error after 40 000 ticks) and
+  //    the RIV-bootstrap e2e profile latched.
   if (have_previous)
     identifier_.push(s.identifier, units.output(s.law.y_prev), units.input(in.u_applied_prev),
                      units.output(s.law.ym_prev), units.output(s.law.r_prev));

@@ -85,10 +85,16 @@ class FirstOrderUnits {
     if constexpr (HasOffset) p(2) = law(2) * s_y_ + m_y_ - m_y_ * p(0) - m_u_ * p(1);
     return p;
   }
-  // Covariance of the ARX estimate in law coordinates: J P J^T.
-  Jacobian covariance_to_law(const Jacobian& p_eng) const {
+  // An identifier's P in law coordinates: S_y^2 J P J^T. P of RLS/RIV is not
+  // the covariance but (P0^-1 + sum v phi^T)^-1, the covariance over the
+  // equation-noise variance, and that variance shrinks by S_y^2 in per unit
+  // (Y = (y - m_y) / S_y). With phi_eng = A phi_law (A = S_y J^T) the
+  // per-unit estimator started at J theta0 + j0 with P0' = A^T P0 A keeps
+  // P' = A^T P A and theta' = J theta + j0 at every step: the same estimator.
+  // J P0 J^T alone weights an engineering prior S_y^2 times tighter.
+  Jacobian estimator_p_to_law(const Jacobian& p_eng) const {
     const Jacobian j = arx_jacobian();
-    return j * p_eng * j.transpose();
+    return s_y_ * s_y_ * (j * p_eng * j.transpose());
   }
 
  private:
