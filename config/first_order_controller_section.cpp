@@ -257,7 +257,7 @@ control::CmracFirstOrderConfig<HasOffset> parse_cmrac_first_order(const YamlSect
   // the robust law admits (sgn(b_p) b_abs_min), so that the default meets its rule.
   ident::Vector<Identifier::kParameters> theta0 = ident::Vector<Identifier::kParameters>::Zero();
   if (robust) theta0(1) = static_cast<double>(m.law.plant.b_sign) * m.law.plant.b_abs_min;
-  m.identifier = parse_identifier<Identifier>(c, theta0);
+  m.identifier = parse_identifier<Identifier>(c, theta0, robust);
   if (m.start_at_certainty_equivalence && !robust && !c.section("identifier").has("theta0"))
     c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
                                            "(zeros) has b_p = 0, which has no certainty-equivalence parameters");

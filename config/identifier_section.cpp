@@ -107,17 +107,36 @@ void describe_estimator(std::ostream& os, const EstimatorConfig& c) {
   describe_p0(os, c.p0);
 }
 
+// `change_detection:` (ident/change_detector.hpp): on by default in the
+// robust forms, off in the seed forms (the thesis's laws as written). The
+// cross-field rule (long_updates >= 4 short_updates) is the detector's own.
+ident::ChangeDetectorConfig parse_change_detection(const YamlSection& identifier, bool enabled_by_default) {
+  ident::ChangeDetectorConfig c;
+  c.enabled = enabled_by_default;
+  const auto d = identifier.section_if("change_detection");
+  if (!d) return c;
+  c.enabled = d->boolean_or("enabled", c.enabled);
+  c.short_updates = d->number_or("short_updates", c.short_updates, Range::closed(2.0, 1e9));
+  c.long_updates = d->number_or("long_updates", c.long_updates, Range::closed(8.0, 1e12));
+  c.threshold = d->number_or("threshold", c.threshold, Range::positive());
+  c.inflation = d->number_or("inflation", c.inflation, Range::open(1.0, 1e12));
+  d->finish();
+  return c;
+}
+
 }  // namespace
 
 template <class Identifier>
 typename Identifier::Config parse_identifier(const YamlSection& controller,
-                                             const ident::Vector<Identifier::kParameters>& default_theta0) {
+                                             const ident::Vector<Identifier::kParameters>& default_theta0,
+                                             bool change_detection_by_default) {
   constexpr int n = Identifier::kParameters;
   typename Identifier::Config id;
   const YamlSection s = controller.section("identifier");
   id.kind = control::identifier_kind_from_string(s.choice_or("kind", "rls", {"rls", "riv", "sl"}));
   const ident::Vector<n> theta0 = s.has("theta0") ? vector_of<n>(s, "theta0") : default_theta0;
   id.min_excitation_ratio = s.number_or("min_excitation_ratio", 0.0, kUnitHalfOpen);
+  id.change = parse_change_detection(s, change_detection_by_default && id.kind != control::IdentifierKind::sl);
   switch (id.kind) {
     case control::IdentifierKind::rls:
       id.rls.forgetting = ident::forgetting_from_string(
@@ -157,6 +176,10 @@ template <class Identifier>
 void describe_identifier(std::ostream& os, const typename Identifier::Config& id) {
   os << "  identifier:\n    kind: " << control::to_string(id.kind)
      << "\n    min_excitation_ratio: " << id.min_excitation_ratio << "\n";
+  if (id.kind != control::IdentifierKind::sl)
+    os << "    change_detection: {enabled: " << (id.change.enabled ? "true" : "false")
+       << ", short_updates: " << id.change.short_updates << ", long_updates: " << id.change.long_updates
+       << ", threshold: " << id.change.threshold << ", inflation: " << id.change.inflation << "}\n";
   switch (id.kind) {
     case control::IdentifierKind::rls: describe_estimator(os, id.rls); break;
     case control::IdentifierKind::riv:
@@ -173,11 +196,11 @@ void describe_identifier(std::ostream& os, const typename Identifier::Config& id
 }
 
 template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&,
-                                                                            const ident::Vector<2>&);
+                                                                            const ident::Vector<2>&, bool);
 template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIdentifier>(const YamlSection&,
-                                                                                        const ident::Vector<3>&);
+                                                                                        const ident::Vector<3>&, bool);
 template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&,
-                                                                              const ident::Vector<4>&);
+                                                                              const ident::Vector<4>&, bool);
 template void describe_identifier<FirstOrderIdentifier>(std::ostream&, const FirstOrderIdentifier::Config&);
 template void describe_identifier<FirstOrderOffsetIdentifier>(std::ostream&, const FirstOrderOffsetIdentifier::Config&);
 template void describe_identifier<SecondOrderIdentifier>(std::ostream&, const SecondOrderIdentifier::Config&);

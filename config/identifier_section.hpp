@@ -32,10 +32,13 @@ class YamlSection;
 // is rejected with that reason. `default_theta0` is the initial estimate when
 // identifier.theta0 is not given: zeros, or what the caller derives so that
 // the default meets its own rules (the robust CMRAC-1 keeps |b^| >= b_abs_min).
+// change_detection_by_default: the robust forms detect plant changes unless
+// the profile says otherwise, the seed forms only if it says so (SL never:
+// it keeps no covariance).
 template <class Identifier>
-typename Identifier::Config parse_identifier(
-    const YamlSection& controller,
-    const ident::Vector<Identifier::kParameters>& default_theta0 = ident::Vector<Identifier::kParameters>::Zero());
+typename Identifier::Config parse_identifier(const YamlSection& controller,
+                                             const ident::Vector<Identifier::kParameters>& default_theta0,
+                                             bool change_detection_by_default);
 
 // The `identifier:` block, indented under `controller:`.
 template <class Identifier>
@@ -46,11 +49,11 @@ using FirstOrderOffsetIdentifier = control::PlantIdentifier<1, 1, true>;
 using SecondOrderIdentifier = control::PlantIdentifier<2, 2, false>;
 
 extern template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&,
-                                                                                   const ident::Vector<2>&);
+                                                                                   const ident::Vector<2>&, bool);
 extern template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIdentifier>(const YamlSection&,
-                                                                                               const ident::Vector<3>&);
+                                                                                               const ident::Vector<3>&, bool);
 extern template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&,
-                                                                                     const ident::Vector<4>&);
+                                                                                     const ident::Vector<4>&, bool);
 extern template void describe_identifier<FirstOrderIdentifier>(std::ostream&, const FirstOrderIdentifier::Config&);
 extern template void describe_identifier<FirstOrderOffsetIdentifier>(std::ostream&,
                                                                      const FirstOrderOffsetIdentifier::Config&);

@@ -205,7 +205,8 @@ control::CmracSecondOrderConfig<false> parse_cmrac_second_order(const YamlSectio
   control::CmracSecondOrderConfig<false> m;
   apply(parse_common(c, period_s), m);
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
-  m.identifier = parse_identifier<Identifier>(c);
+  m.identifier = parse_identifier<Identifier>(c, ident::Vector<Identifier::kParameters>::Zero(),
+                                              m.form == control::AdaptationForm::robust);
   if (m.start_at_certainty_equivalence && !c.section("identifier").has("theta0"))
     c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
                                            "(zeros) has k_p = 0, which has no certainty-equivalence parameters");

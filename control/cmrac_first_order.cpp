@@ -158,6 +158,7 @@ bool CmracFirstOrder<HasOffset>::project_gain_estimate(State& s) const {
 template <bool HasOffset>
 IndirectStep CmracFirstOrder<HasOffset>::indirect_gate(const State& s, const Params& arx, bool b_at_bound) const {
   if (s.identifier_updates < config_.indirect_warmup_updates) return IndirectStep::skipped_warmup;
+  if (!identifier_.trusted(s.identifier)) return IndirectStep::skipped_untrusted;
   if (!arx.allFinite()) return IndirectStep::skipped_nonfinite;
   if (b_at_bound) return IndirectStep::skipped_at_bound;
   const Params ce = law_.to_engineering(
@@ -218,7 +219,9 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
   bool b_at_bound = false;
   t.e_i = 0.0;
   if (have_previous) {
+    const auto alarms_before = identifier_.change(s.identifier).alarms;
     const ident::UpdateResult r = identifier_.update(s.identifier, units.output(in.y));
+    if (identifier_.change(s.identifier).alarms != alarms_before) t.flags |= kPlantChangeDetected;
     if (r.status == ident::UpdateStatus::applied) {
       ++s.identifier_updates;
     } else {

@@ -218,9 +218,11 @@ std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
   // not reach the identifier: its data are not the plant's (issue 8: a 0.5 s
   // dropout collapsed the gain estimate by 95 %). A limited one does.
   if (!s.block.held) {
+    const auto alarms_before = identifier_.change(s.identifier).alarms;
     const ident::UpdateResult res = identifier_.update_regression(s.identifier, s.regression.phi * inv,
                                                                   s.regression.v * inv, s.regression.y * inv);
     if (res.status != ident::UpdateStatus::applied) flags |= kIdentifierSkipped;
+    if (identifier_.change(s.identifier).alarms != alarms_before) flags |= kPlantChangeDetected;
     if (std::isfinite(res.prediction_error)) s.e_i = -res.prediction_error;
   }
   // The estimates onto their admissible set (build_admissible_set(), project_estimate()).
@@ -263,8 +265,8 @@ std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
 // rule, control/cmrac_first_order.cpp usable()): not from an estimate held on the
 // boundary of its admissible set (the data then say something the set forbids, and
 // the step would pull theta to the bound's theta*: issue 10, first order), not
-// towards a theta* outside the box, not on non-finite values. The identifier's trust
-// measure belongs here as one more reason (IndirectStep::skipped_untrusted).
+// towards a theta* outside the box, not on non-finite values, and not while the
+// identifier re-forms its estimate after a detected plant change (trusted()).
 template <bool HasOffset>
 IndirectStep CmracSecondOrder<HasOffset>::indirect_gate(const State& s, const ident::SecondOrderPlant& p,
                                                         bool at_bound) const {
@@ -273,6 +275,7 @@ IndirectStep CmracSecondOrder<HasOffset>::indirect_gate(const State& s, const id
   if (!s.theta.allFinite() || !grad.allFinite() || !(grad.array() != 0.0).all()) return IndirectStep::skipped_nonfinite;
   const Theta ce = matching_theta<HasOffset>(p, m);
   if (!ce.allFinite()) return IndirectStep::skipped_nonfinite;
+  if (!identifier_.trusted(s.identifier)) return IndirectStep::skipped_untrusted;
   if (at_bound) return IndirectStep::skipped_at_bound;
   if (!config_.robust.box.contains(ce)) return IndirectStep::skipped_outside;
   return IndirectStep::taken;

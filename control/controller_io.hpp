@@ -35,6 +35,7 @@ enum ControlFlag : std::uint32_t {
   kIdentifierSkipped = 1u << 5, // identifier update rejected or guarded
   kIndirectSkipped = 1u << 6,   // CMRAC: estimates unusable (e.g. b^ at its bound), direct part only
   kInputRejected = 1u << 7,     // y, r or u_applied not finite: tick ignored, state held, last command repeated
+  kPlantChangeDetected = 1u << 8,  // the identifier's change detector alarmed: P increased (ident/change_detector.hpp)
 };
 
 // CMRAC's indirect (certainty-equivalence) step this tick: taken, skipped and

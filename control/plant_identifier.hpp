@@ -15,6 +15,7 @@
 
 #include "ident/admissible_set.hpp"
 #include "ident/arx_regressor.hpp"
+#include "ident/change_detector.hpp"
 #include "ident/instrument_builder.hpp"
 #include "ident/riv.hpp"
 #include "ident/rls.hpp"
@@ -58,6 +59,9 @@ class PlantIdentifier {
     // Below this excitation ratio (ident/excitation_monitor.hpp) the
     // identifier reports lost excitation; 0 never does.
     double min_excitation_ratio = 0.0;
+    // Plant-change detection with a covariance increase (ident/change_detector.hpp);
+    // RLS and RIV (SL keeps no covariance to increase).
+    ident::ChangeDetectorConfig change{};
   };
 
   struct State {
@@ -66,6 +70,7 @@ class PlantIdentifier {
     ident::RivState<kParameters> riv{};
     ident::SlState<kParameters> sl{};
     typename Instruments::State instruments{};
+    ident::ChangeDetectorState<kParameters> change{};
   };
 
   explicit PlantIdentifier(const Config& c)
@@ -74,7 +79,8 @@ class PlantIdentifier {
         rls_(config_.rls),
         riv_(config_.riv),
         sl_(config_.sl),
-        instruments_(c.instruments, c.nk) {
+        instruments_(c.instruments, c.nk),
+        change_(with_change_settings(c)) {
     if (!(c.min_excitation_ratio >= 0.0 && c.min_excitation_ratio < 1.0))
       throw std::invalid_argument("identifier min_excitation_ratio must be in [0, 1)");
   }
@@ -90,19 +96,14 @@ class PlantIdentifier {
     s.riv = riv_.initial_state();
     s.sl = sl_.initial_state();
     s.instruments = instruments_.initial_state();
+    s.change = change_.initial_state();
     return s;
   }
 
   Vector phi(const State& s) const { return regressor_.phi(s.history); }
 
   ident::UpdateResult update(State& s, double y) const {
-    const Vector p = regressor_.phi(s.history);
-    switch (config_.kind) {
-      case IdentifierKind::rls: return rls_.update(s.rls, p, y);
-      case IdentifierKind::riv: return riv_.update(s.riv, p, instruments_.instrument(s.instruments), y);
-      case IdentifierKind::sl: return sl_.update(s.sl, p, y);
-    }
-    return {};
+    return update_regression(s, regressor_.phi(s.history), instruments_.instrument(s.instruments), y);
   }
 
   // An update whose regressor, instrument and output the caller supplies instead
@@ -110,13 +111,22 @@ class PlantIdentifier {
   // identifier (y = phi^T theta is linear, so it holds for averages as well).
   // v is read by RIV only. update(s, y) == update_regression(s, phi(s), instrument(s), y).
   ident::UpdateResult update_regression(State& s, const Vector& phi, const Vector& v, double y) const {
+    ident::UpdateResult r{};
     switch (config_.kind) {
-      case IdentifierKind::rls: return rls_.update(s.rls, phi, y);
-      case IdentifierKind::riv: return riv_.update(s.riv, phi, v, y);
+      case IdentifierKind::rls: r = rls_.update(s.rls, phi, y); break;
+      case IdentifierKind::riv: r = riv_.update(s.riv, phi, v, y); break;
       case IdentifierKind::sl: return sl_.update(s.sl, phi, y);
     }
-    return {};
+    if (r.status == ident::UpdateStatus::applied &&
+        change_.observe(s.change, config_.kind == IdentifierKind::riv ? v : phi, r.prediction_error))
+      increase_covariance(s);
+    return r;
   }
+
+  // The change detector's state: alarms, updates since the last one, T.
+  const ident::ChangeDetectorState<kParameters>& change(const State& s) const { return s.change; }
+  // False while the estimate re-forms after a detected change (ChangeDetector::settling).
+  bool trusted(const State& s) const { return !change_.settling(s.change); }
 
   // The RIV instrument vector v(t); meaningful for RIV only (RLS and SL keep no instrument history).
   Vector instrument(const State& s) const { return instruments_.instrument(s.instruments); }
@@ -195,12 +205,25 @@ class PlantIdentifier {
     return c;
   }
 
+  // SL has no covariance: its detector stays off.
+  static ident::ChangeDetectorConfig with_change_settings(const Config& c) {
+    ident::ChangeDetectorConfig d = c.change;
+    if (c.kind == IdentifierKind::sl) d.enabled = false;
+    return d;
+  }
+
+  void increase_covariance(State& s) const {
+    if (config_.kind == IdentifierKind::rls) s.rls.p = ident::inflate(s.rls.p, config_.rls.p0, config_.change.inflation);
+    if (config_.kind == IdentifierKind::riv) s.riv.p = ident::inflate(s.riv.p, config_.riv.p0, config_.change.inflation);
+  }
+
   Config config_;
   Regressor regressor_;
   ident::Rls<kParameters> rls_;
   ident::Riv<kParameters> riv_;
   ident::Sl<kParameters> sl_;
   Instruments instruments_;
+  ident::ChangeDetector<kParameters> change_;
 };
 
 }  // namespace cmracd::control

@@ -216,6 +216,10 @@ std::string RunSummary::to_json(const Extra& x) const {
            "\": " + count(indirect_[static_cast<std::size_t>(i)]);
     j += "},\n";
   }
+  j += "  \"plant_changes_detected\": " + count(plant_changes_) + ",\n";
+  if (plant_changes_ > 0)
+    j += "  \"plant_change_first_s\": " + num(first_plant_change_s_) + ",\n  \"plant_change_last_s\": " +
+         num(last_plant_change_s_) + ",\n";
   j += "  \"steps_seen\": " + std::to_string(steps_seen_) + ",\n";
   j += "  \"steps\": [";
   for (int i = 0; i < n_steps_; ++i) {
@@ -317,6 +321,11 @@ std::string RunSummary::to_text(const Extra& x) const {
       t += b;
     }
     t += "\n";
+  }
+  if (plant_changes_ > 0) {
+    std::snprintf(b, sizeof b, "plant changes detected: %llu (first at %.3f s, last at %.3f s), identifier covariance increased\n",
+                  static_cast<unsigned long long>(plant_changes_), first_plant_change_s_, last_plant_change_s_);
+    t += b;
   }
   if (x.supervisor) t += x.supervisor->to_text();
   if (x.hal_counters) {

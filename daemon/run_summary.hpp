@@ -72,6 +72,12 @@ class RunSummary {
   std::uint64_t indirect_count(control::IndirectStep s) const { return indirect_[static_cast<std::size_t>(s)]; }
   // Steps taken or skipped: 0 for a law without an indirect step.
   std::uint64_t indirect_due() const;
+  // The primary law's identifier saw a plant change (control::kPlantChangeDetected).
+  void add_plant_change(double t_s) {
+    if (plant_changes_++ == 0) first_plant_change_s_ = t_s;
+    last_plant_change_s_ = t_s;
+  }
+  std::uint64_t plant_changes() const { return plant_changes_; }
   void finish(double t_end_s);  // closes the last step
 
   std::uint64_t ticks() const { return ticks_; }
@@ -127,6 +133,9 @@ class RunSummary {
   double u_prev_ = 0.0, u_step_sum_sq_ = 0.0;
   bool have_u_ = false;
   std::array<std::uint64_t, control::kIndirectStepKinds> indirect_{};
+  std::uint64_t plant_changes_ = 0;
+  double first_plant_change_s_ = 0.0;
+  double last_plant_change_s_ = 0.0;
 };
 
 }  // namespace cmracd::daemon

@@ -142,7 +142,10 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
   const auto& tm = controller_.telemetry();
   summary_.add(t, setpoint, in.y, record_.e_c, c.conditioned.limited(), tm.theta.data(), tm.n_theta);
   summary_.add_actuation(t, record_.u);
-  if (c.drove == supervisor::Drive::primary) summary_.add_indirect(tm.indirect);
+  if (c.drove == supervisor::Drive::primary) {
+    summary_.add_indirect(tm.indirect);
+    if (tm.flags & control::kPlantChangeDetected) summary_.add_plant_change(t);
+  }
   if (log_ && k % config_.log_decimation == 0) {
     if (config_.lossless_log)
       while (log_->full() && !(config_.stop && config_.stop->load(std::memory_order_relaxed))) std::this_thread::yield();

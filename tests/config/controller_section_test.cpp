@@ -407,3 +407,30 @@ TEST(ControllerSection, FirstOrderIdentifierSharesTheKeys) {
 
 }  // namespace
 }  // namespace cmracd::config
+
+namespace cmracd::config {
+namespace {
+
+// identifier.change_detection (issue 10 item 5): on by default in the robust
+// forms (off in the seed forms: their trials in docs/results.md are unchanged),
+// its keys checked.
+TEST(ControllerSection, ChangeDetectionIsOnInTheRobustFormOnlyByDefault) {
+  const Profile robust = parse_profile(kBase + kCmrac, kFile, {});
+  const auto& c = std::get<control::CmracSecondOrderConfig<false>>(robust.controller.law);
+  EXPECT_TRUE(c.identifier.change.enabled);
+  EXPECT_DOUBLE_EQ(c.identifier.change.threshold, 40.0);
+  const Profile off = parse_profile(
+      kBase + replaced(kCmrac, "    lambda: 0.95\n", "    lambda: 0.95\n    change_detection: {enabled: false}\n"), kFile, {});
+  EXPECT_FALSE(std::get<control::CmracSecondOrderConfig<false>>(off.controller.law).identifier.change.enabled);
+}
+
+TEST(ControllerSection, ChangeDetectionKeysAreChecked) {
+  const std::string with = replaced(kCmrac, "    lambda: 0.95\n", "    lambda: 0.95\n    change_detection: {inflation: 0.5}\n");
+  expect_error(with, {"controller.identifier.change_detection.inflation", "(1,", "change_detection:"});
+  const std::string crossed =
+      replaced(kCmrac, "    lambda: 0.95\n", "    lambda: 0.95\n    change_detection: {short_updates: 50, long_updates: 100}\n");
+  expect_error(crossed, {"controller", "long_updates must be >= 4 x short_updates", "controller:"});
+}
+
+}  // namespace
+}  // namespace cmracd::config

@@ -10,6 +10,7 @@ cmracd_add_test(ident_online_tests
     identifier_excitation_test.cpp
     identifier_allocation_test.cpp
     admissible_set_test.cpp
+    change_detector_test.cpp
   LIBS cmracd_ident cmracd_allocation_counter)
 
 cmracd_add_test(ident_batch_tests

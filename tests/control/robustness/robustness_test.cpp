@@ -24,13 +24,12 @@ namespace {
 const std::set<std::string> kFailing = {
     // Heater (CMRAC-1, RLS): the estimates stay admissible since the pole estimate
     // is projected into |-a^_p| <= 0.9999 (issue 10); what still fails:
-    "Heater_FastPolePair_CrossoverSine_RmsLe2xNominal",      // RMS 2.64 x nominal (0.096 against 0.036 degC; the PI's 2.67)
-    "Heater_Resonance_CrossoverSine_RmsLe2xNominal",         // RMS 18.4 x nominal (0.671 against 0.036 degC; the PI's 2.24)
+    "Heater_FastPolePair_CrossoverSine_RmsLe2xNominal",      // RMS 2.67 x nominal (0.096 against 0.036 degC; the PI's 2.67)
+    "Heater_Resonance_CrossoverSine_RmsLe2xNominal",         // RMS 18.7 x nominal (0.674 against 0.036 degC; the PI's 2.24)
     "Heater_InitialModelPolesOff5pct_RmsLe1p5xNominal",      // --set refused: b_p 0.347 > b_abs_max 0.2
-    "Heater_GainStepHalf_RecoveredWithin3Tau",               // never recovered (run RMS 0.755 degC; no change detection yet)
-    "Heater_GainStepDouble_RecoveredWithin3Tau",             // never recovered (run RMS 1.07 degC)
-    "Heater_GainDriftToHalf_RmsLe2xNominal",                 // RMS 6.25 x nominal
-    "Heater_GainDriftToDouble_RmsLe2xNominal",               // RMS 7.75 x nominal
+    "Heater_GainStepHalf_RecoveredWithin3Tau",               // recovered after 153 s, bound 90 s (never without change detection)
+    "Heater_GainDriftToHalf_RmsLe2xNominal",                 // RMS 6.10 x nominal
+    "Heater_GainDriftToDouble_RmsLe2xNominal",               // RMS 5.22 x nominal (7.77 x without change detection)
     "Heater_ActuatorLag_RmsLe2xNominal",                     // RMS 3.04 x nominal
     "WaterBrake_FastPolePair_CrossoverSine_RmsLe2xNominal",  // RMS 90.8 x nominal (110 against 1.21 Nm), on a rail (the PI too)
     "WaterBrake_Resonance_CrossoverSine_RmsLe2xNominal",     // RMS 4.20 x nominal (5.07 against 1.21 Nm)
