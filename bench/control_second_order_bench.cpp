@@ -76,6 +76,16 @@ void BM_CmracRobust(benchmark::State& state) {
   run(state, control::CmracSecondOrder<false>(test::water_brake_cmrac_robust(kind, static_cast<int>(state.range(1)))));
 }
 
+// As the profiles run it: the plant-change detector on (the YAML default of the
+// robust form; the C++ default is off). Its score test adds an outer product
+// and a 4 x 4 Cholesky solve to every identifier update.
+void BM_CmracRobustChangeDetection(benchmark::State& state) {
+  auto cfg = test::water_brake_cmrac_robust(static_cast<control::IdentifierKind>(state.range(0)),
+                                            static_cast<int>(state.range(1)));
+  cfg.identifier.change.enabled = true;
+  run(state, control::CmracSecondOrder<false>(cfg));
+}
+
 void BM_CmracSeed(benchmark::State& state) {
   auto cfg = test::water_brake_cmrac_robust(static_cast<control::IdentifierKind>(state.range(0)));
   cfg.form = control::AdaptationForm::seed;
@@ -127,6 +137,7 @@ BENCHMARK(BM_MracSeed)->Name("mrac2_seed");
 BENCHMARK(BM_MracRobust)->Name("mrac2_robust/M")->Arg(1)->Arg(20);
 // kind: 0 rls, 1 riv, 2 sl
 BENCHMARK(BM_CmracRobust)->Name("cmrac2_robust/kind/M")->ArgsProduct({{0, 1, 2}, {1, 20}});
+BENCHMARK(BM_CmracRobustChangeDetection)->Name("cmrac2_robust_change_detection/kind/M")->ArgsProduct({{0, 1}, {1, 20}});
 BENCHMARK(BM_CmracSeed)->Name("cmrac2_seed/kind")->Arg(0)->Arg(1)->Arg(2);
 // One iteration = the whole 32 768-tick recording, each tick timed; the counters are of the last pass.
 BENCHMARK(BM_CmracRobustTickDistribution)->Name("cmrac2_robust_tick_distribution/kind/M")
