@@ -11,6 +11,7 @@
 
 #include "ident/change_detector.hpp"
 #include "ident/rls.hpp"
+#include "tests/support/allocation_counter.hpp"
 
 namespace cmracd::ident {
 namespace {
@@ -68,6 +69,15 @@ TEST(ChangeDetector, AGainStepIsDetectedOnceWithinAMinute) {
     EXPECT_LE(o.first_alarm - change_at, 240) << "60 s";
     EXPECT_LE(o.alarms, 2u);
   }
+}
+
+TEST(ChangeDetector, ObservingAndAnAlarmAllocateNothing) {
+  // The whole run, the update with its alarm and P's increase included (the
+  // test's own simulation allocates nothing either).
+  const test::AllocationScope scope;
+  const Outcome o = run(0.5, 15000, 30000, 0.05, 1);
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_GE(o.alarms, 1u);
 }
 
 TEST(ChangeDetector, NoAlarmInHoursOnTheUnchangedPlant) {

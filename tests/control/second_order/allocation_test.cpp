@@ -51,6 +51,12 @@ TEST(SecondOrderAllocation, CmracStepsAllocateNothing) {
       EXPECT_EQ(allocations_over_ticks(CmracSecondOrder<false>(test::water_brake_cmrac_robust(kind, m))), 0u)
           << to_string(kind) << " M = " << m;
     }
+    if (kind != IdentifierKind::sl) {
+      // As the profiles run it: the change detector on (the C++ default is off).
+      auto detecting = test::water_brake_cmrac_robust(kind, 20);
+      detecting.identifier.change.enabled = true;
+      EXPECT_EQ(allocations_over_ticks(CmracSecondOrder<false>(detecting)), 0u) << to_string(kind) << " detecting";
+    }
     auto seed = test::water_brake_cmrac_robust(kind);
     seed.form = AdaptationForm::seed;
     seed.start_at_certainty_equivalence = false;
