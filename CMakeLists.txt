@@ -26,6 +26,7 @@ add_subdirectory(control)
 add_subdirectory(hal)
 add_subdirectory(config)
 add_subdirectory(daemon)
+add_subdirectory(testing)
 add_subdirectory(tools)
 
 if(CMRACD_BUILD_TESTS)

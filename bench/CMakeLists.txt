@@ -10,7 +10,7 @@ target_link_libraries(control_first_order_bench PRIVATE cmracd_control benchmark
 
 add_executable(control_second_order_bench control_second_order_bench.cpp)
 target_include_directories(control_second_order_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(control_second_order_bench PRIVATE cmracd_control benchmark::benchmark benchmark::benchmark_main cmracd_warnings)
+target_link_libraries(control_second_order_bench PRIVATE cmracd_control cmracd_testing benchmark::benchmark benchmark::benchmark_main cmracd_warnings)
 
 # One simulated hour of each sim profile through daemon::ProfileRun (wall time).
 add_executable(simulated_hour_bench simulated_hour_bench.cpp)

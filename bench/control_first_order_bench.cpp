@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <limits>
 
-#include "control/cmrac_first_order.hpp"
-#include "control/mrac_first_order.hpp"
-#include "control/output_chain.hpp"
+#include "control/first_order/cmrac.hpp"
+#include "control/first_order/mrac.hpp"
+#include "control/common/output_chain.hpp"
 
 namespace {
 

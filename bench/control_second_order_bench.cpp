@@ -10,10 +10,10 @@
 #include <chrono>
 #include <vector>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "tests/control/second_order/closed_loop.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "testing/second_order_closed_loop.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace {
 

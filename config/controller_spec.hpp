@@ -9,11 +9,11 @@
 #include <string>
 #include <variant>
 
-#include "control/cmrac_first_order.hpp"
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_first_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "control/pi_controller.hpp"
+#include "control/first_order/cmrac.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/first_order/mrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "control/common/pi_controller.hpp"
 
 namespace cmracd::config {
 

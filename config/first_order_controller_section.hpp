@@ -1,14 +1,14 @@
 #pragma once
 // The keys of `controller: {type: mrac | cmrac, order: 1, offset: true | false, ...}`:
-// the first-order adaptive laws of control/mrac_first_order.hpp and
-// control/cmrac_first_order.hpp (docs/configuration_controller.md). As for the
+// the first-order adaptive laws of control/first_order/mrac.hpp and
+// control/first_order/cmrac.hpp (docs/configuration_controller.md). As for the
 // second-order laws, every value is range-checked when read; the built
 // configuration is then checked by constructing the law once, and a rule it
 // rejects becomes a ConfigError at the controller section.
 #include <ostream>
 
-#include "control/cmrac_first_order.hpp"
-#include "control/mrac_first_order.hpp"
+#include "control/first_order/cmrac.hpp"
+#include "control/first_order/mrac.hpp"
 
 namespace cmracd::config {
 

@@ -11,7 +11,7 @@
 
 #include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
-#include "control/second_order_prior.hpp"
+#include "control/second_order/prior.hpp"
 
 namespace cmracd::config {
 

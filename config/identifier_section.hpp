@@ -1,6 +1,6 @@
 #pragma once
 // `controller.identifier:` — the online identifier inside a CMRAC
-// (control/plant_identifier.hpp: RLS, RIV or SL on the ARX regression), one
+// (ident/plant_identifier.hpp: RLS, RIV or SL on the ARX regression), one
 // parser for the first- and the second-order laws, so that both read the same
 // keys with the same rules (docs/configuration_controller.md, "identifier"):
 //
@@ -20,7 +20,7 @@
 // structured prior is written out as its matrix).
 #include <ostream>
 
-#include "control/plant_identifier.hpp"
+#include "ident/plant_identifier.hpp"
 
 namespace cmracd::config {
 
@@ -28,7 +28,7 @@ class YamlSection;
 
 // `controller` is the whole controller section; reads and finishes its
 // `identifier` mapping. The structured prior exists only for the
-// second-order identifier (control/second_order_prior.hpp); elsewhere the key
+// second-order identifier (control/second_order/prior.hpp); elsewhere the key
 // is rejected with that reason. `default_theta0` is the initial estimate when
 // identifier.theta0 is not given: zeros, or what the caller derives so that
 // the default meets its own rules (the robust CMRAC-1 keeps |b^| >= b_abs_min).

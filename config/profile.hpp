@@ -11,9 +11,9 @@
 #include "config/controller_spec.hpp"
 #include "config/hal_section.hpp"
 #include "config/supervisor_section.hpp"
-#include "control/output_chain.hpp"
-#include "control/prefilter.hpp"
-#include "control/reference_program.hpp"
+#include "control/common/output_chain.hpp"
+#include "control/common/prefilter.hpp"
+#include "control/common/reference_program.hpp"
 
 namespace cmracd::config {
 

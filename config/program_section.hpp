@@ -5,8 +5,8 @@
 //     prefilter_time_constant_s: 5
 #include <ostream>
 
-#include "control/prefilter.hpp"
-#include "control/reference_program.hpp"
+#include "control/common/prefilter.hpp"
+#include "control/common/reference_program.hpp"
 
 namespace cmracd::config {
 

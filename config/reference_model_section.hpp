@@ -7,8 +7,8 @@
 //   reference_model: {order: 2, a_m1: .., a_m2: .., k_m: .., b_m0: ..}  # eq. 2.8
 #include <ostream>
 
-#include "control/pi_controller.hpp"
-#include "control/reference_model.hpp"
+#include "control/common/pi_controller.hpp"
+#include "control/common/reference_model.hpp"
 
 namespace cmracd::config {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The `leakage:` and `dead_zone:` mappings under `controller.robust:`, the
-// same for the first- and the second-order laws (control/robust_modifications.hpp;
+// same for the first- and the second-order laws (control/common/robust_modifications.hpp;
 // keys: docs/configuration_controller.md), read and written in one place.
 //
 //   leakage: {kind: sigma, rate: 1.0e-4, prior: [...]}   # kind none: no other keys
@@ -11,7 +11,7 @@
 
 #include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
-#include "control/robust_modifications.hpp"
+#include "control/common/robust_modifications.hpp"
 
 namespace cmracd::config {
 

@@ -1,13 +1,13 @@
 #pragma once
 // The keys of `controller: {type: mrac | cmrac, order: 2, ...}`: the second-order
-// adaptive laws of control/mrac_second_order.hpp and control/cmrac_second_order.hpp
+// adaptive laws of control/second_order/mrac.hpp and control/second_order/cmrac.hpp
 // (docs/configuration_controller.md). Every value is range-checked when read;
 // the built configuration is then checked by constructing the law once, and a
 // rule it rejects becomes a ConfigError at the controller section.
 #include <ostream>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
 
 namespace cmracd::config {
 

@@ -10,11 +10,11 @@
 // refill_ticks() ticks so that the regressors hold fresh samples only.
 #include <cstdint>
 
-#include "control/cmrac_first_order.hpp"
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_first_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "control/pi_controller.hpp"
+#include "control/first_order/cmrac.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/first_order/mrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "control/common/pi_controller.hpp"
 
 namespace cmracd::control {
 
@@ -31,14 +31,14 @@ void keep_estimates(IdentifierState& fresh, const IdentifierState& old) {
 }
 }  // namespace detail
 
-inline PiState resume_state(const PiController& law, const PiState&, double y0, double u0, double) {
-  return law.initial_state(y0, u0);  // the integral takes the applied command: bumpless
+inline PiState resume_state(const PiController& law, const PiState&, double y0, double u0, double r0) {
+  return law.initial_state(y0, u0, r0);  // the integral takes the applied command: bumpless
 }
 
 template <bool O>
 typename MracFirstOrder<O>::State resume_state(const MracFirstOrder<O>& law, const typename MracFirstOrder<O>::State& old,
-                                               double y0, double, double) {
-  auto s = law.initial_state(y0);
+                                               double y0, double u0, double r0) {
+  auto s = law.initial_state(y0, u0, r0);
   s.law.theta = old.law.theta;
   s.telemetry.theta = old.telemetry.theta;
   s.telemetry.n_theta = old.telemetry.n_theta;
@@ -48,8 +48,8 @@ typename MracFirstOrder<O>::State resume_state(const MracFirstOrder<O>& law, con
 template <bool O>
 typename CmracFirstOrder<O>::State resume_state(const CmracFirstOrder<O>& law,
                                                 const typename CmracFirstOrder<O>::State& old, double y0, double u0,
-                                                double) {
-  auto s = law.initial_state(y0, u0);
+                                                double r0) {
+  auto s = law.initial_state(y0, u0, r0);
   s.law.theta = old.law.theta;
   detail::keep_estimates(s.identifier, old.identifier);
   s.identifier_updates = old.identifier_updates;

@@ -1,11 +1,11 @@
 #include "daemon/bench_factory.hpp"
 
 #include "config/config_error.hpp"
-#include "control/cmrac_first_order.hpp"
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_first_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "control/pi_controller.hpp"
+#include "control/first_order/cmrac.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/first_order/mrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "control/common/pi_controller.hpp"
 #include "hal/null_driver.hpp"
 #include "hal/sim/sim_driver.hpp"
 #include "hal/socketcan/socketcan_driver.hpp"
@@ -30,34 +30,21 @@ Bench make_bench(const config::Profile& p) {
   return b;
 }
 
+namespace {
+// The law each alternative of config::LawConfig configures.
+template <class C> struct LawOf { static_assert(sizeof(C) == 0, "a LawConfig alternative without a law"); };
+template <> struct LawOf<control::PiConfig> { using type = control::PiController; };
+template <bool O> struct LawOf<control::FirstOrderLawConfig<O>> { using type = control::MracFirstOrder<O>; };
+template <bool O> struct LawOf<control::CmracFirstOrderConfig<O>> { using type = control::CmracFirstOrder<O>; };
+template <bool O> struct LawOf<control::MracSecondOrderConfig<O>> { using type = control::MracSecondOrder<O>; };
+template <bool O> struct LawOf<control::CmracSecondOrderConfig<O>> { using type = control::CmracSecondOrder<O>; };
+}  // namespace
+
+// The law names its own log columns (Law::telemetry_columns()).
 std::unique_ptr<ControllerSlot> make_controller(const config::ControllerSpec& spec) {
   return std::visit([](const auto& law_config) -> std::unique_ptr<ControllerSlot> {
-    using C = std::decay_t<decltype(law_config)>;
-    if constexpr (std::is_same_v<C, control::PiConfig>)
-      return make_slot(control::PiController(law_config), {{"kp", "ki_per_s", "integral"}, {}, {}});
-    // The second-order laws fill theta [k, theta1, theta2, theta0]; CMRAC also the
-    // identifier's ARX estimates [-a_p1, -a_p2, k_p, k_p b_p0] and e_cl (same order as theta).
-    else if constexpr (std::is_same_v<C, control::MracSecondOrderConfig<false>>)
-      return make_slot(control::MracSecondOrder<false>(law_config), {{"k", "theta1", "theta2", "theta0"}, {}, {}});
-    else if constexpr (std::is_same_v<C, control::CmracSecondOrderConfig<false>>)
-      return make_slot(control::CmracSecondOrder<false>(law_config),
-                       {{"k", "theta1", "theta2", "theta0"},
-                        {"est_neg_a_p1", "est_neg_a_p2", "est_k_p", "est_k_p_b_p0"},
-                        {"e_k", "e_theta1", "e_theta2", "e_theta0"}});
-    // The first-order laws fill theta [theta, k (, d)]; CMRAC also the identifier's
-    // ARX estimates [-a_p, b_p (, c)] and e_cl [e_theta, e_k (, e_d)], engineering units.
-    else if constexpr (std::is_same_v<C, control::FirstOrderLawConfig<false>>)
-      return make_slot(control::MracFirstOrder<false>(law_config), {{"theta", "k"}, {}, {}});
-    else if constexpr (std::is_same_v<C, control::FirstOrderLawConfig<true>>)
-      return make_slot(control::MracFirstOrder<true>(law_config), {{"theta", "k", "d"}, {}, {}});
-    else if constexpr (std::is_same_v<C, control::CmracFirstOrderConfig<false>>)
-      return make_slot(control::CmracFirstOrder<false>(law_config),
-                       {{"theta", "k"}, {"est_neg_a_p", "est_b_p"}, {"e_theta", "e_k"}});
-    else if constexpr (std::is_same_v<C, control::CmracFirstOrderConfig<true>>)
-      return make_slot(control::CmracFirstOrder<true>(law_config),
-                       {{"theta", "k", "d"}, {"est_neg_a_p", "est_b_p", "est_c"}, {"e_theta", "e_k", "e_d"}});
-    else
-      static_assert(sizeof(C) == 0, "make_controller: a LawConfig alternative without a law");
+    using Law = typename LawOf<std::decay_t<decltype(law_config)>>::type;
+    return make_slot(Law(law_config));
   }, spec.law);
 }
 

@@ -10,18 +10,13 @@
 #include <utility>
 #include <vector>
 
-#include "control/controller_io.hpp"
+#include "control/common/controller_io.hpp"
 #include "control/law_resume.hpp"
 
 namespace cmracd::daemon {
 
-// Column names for the log: controller parameters, identifier estimates,
-// closed-loop estimation errors (in the order of ControlTelemetry's arrays).
-struct TelemetryNames {
-  std::vector<std::string> parameters;
-  std::vector<std::string> estimates;
-  std::vector<std::string> closed_loop_errors;
-};
+// Column names for the log, as each law names them (Law::telemetry_columns()).
+using TelemetryNames = control::TelemetryColumns;
 
 class ControllerSlot {
  public:
@@ -47,16 +42,7 @@ class LawSlot final : public ControllerSlot {
  public:
   explicit LawSlot(Law law) : law_(std::move(law)) { reset(0.0, 0.0, 0.0); }
 
-  void reset(double y0, double u0, double r0) override {
-    // The laws differ in what their bumpless start needs; take what each asks for.
-    if constexpr (requires { law_.initial_state(y0, u0, r0); }) {
-      state_ = law_.initial_state(y0, u0, r0);
-    } else if constexpr (requires { law_.initial_state(y0, u0); }) {
-      state_ = law_.initial_state(y0, u0);
-    } else {
-      state_ = law_.initial_state(y0);
-    }
-  }
+  void reset(double y0, double u0, double r0) override { state_ = law_.initial_state(y0, u0, r0); }
   void resume(double y0, double u0, double r0) override { state_ = control::resume_state(law_, state_, y0, u0, r0); }
   std::int64_t refill_ticks() const override { return control::refill_ticks(law_); }
   double step(const control::ControlInput& in) override { return law_.step(state_, in); }
@@ -71,9 +57,9 @@ class LawSlot final : public ControllerSlot {
 };
 
 template <class Law>
-std::unique_ptr<ControllerSlot> make_slot(Law law, TelemetryNames names = {}) {
+std::unique_ptr<ControllerSlot> make_slot(Law law) {
   auto slot = std::make_unique<LawSlot<Law>>(std::move(law));
-  slot->set_names(std::move(names));
+  slot->set_names(Law::telemetry_columns());
   return slot;
 }
 

@@ -18,7 +18,7 @@
 #include <optional>
 #include <string>
 
-#include "control/controller_io.hpp"
+#include "control/common/controller_io.hpp"
 #include "daemon/latency_histogram.hpp"
 #include "daemon/supervisor/fault_report.hpp"
 #include "hal/hal_driver.hpp"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "control/controller_io.hpp"
+#include "control/common/controller_io.hpp"
 
 namespace cmracd::daemon {
 

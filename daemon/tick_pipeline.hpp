@@ -15,9 +15,9 @@
 #include <cstdint>
 #include <optional>
 
-#include "control/output_chain.hpp"
-#include "control/prefilter.hpp"
-#include "control/reference_program.hpp"
+#include "control/common/output_chain.hpp"
+#include "control/common/prefilter.hpp"
+#include "control/common/reference_program.hpp"
 #include "daemon/controller_slot.hpp"
 #include "daemon/run_summary.hpp"
 #include "daemon/spsc_ring.hpp"

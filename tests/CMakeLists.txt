@@ -22,3 +22,7 @@ add_subdirectory(config)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 add_subdirectory(e2e)
+
+# The source tree's include rules (tests/layout/include_rules.cmake).
+add_test(NAME layout.include_rules
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_rules.cmake)

@@ -19,8 +19,8 @@
 #include <array>
 #include <cstdint>
 
-#include "control/controller_io.hpp"
-#include "control/output_chain.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/output_chain.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "daemon/supervisor/control_detectors.hpp"
 #include "daemon/supervisor/measurement_detectors.hpp"

@@ -12,7 +12,7 @@
 
 #include "config/profile.hpp"
 #include "tests/control/first_order/first_order_configs.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace cmracd::config {
 namespace {

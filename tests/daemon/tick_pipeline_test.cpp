@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "control/pi_controller.hpp"
+#include "control/common/pi_controller.hpp"
 #include "daemon/csv_log_writer.hpp"
 #include "daemon/loop_runner.hpp"
 #include "hal/sim/bench_presets.hpp"

@@ -15,7 +15,7 @@
 #include "ident/arx_regressor.hpp"
 #include "ident/batch_arx.hpp"
 #include "ident/transfer_forms.hpp"
-#include "tests/support/test_signals.hpp"
+#include "testing/test_signals.hpp"
 
 namespace cmracd::ident {
 namespace {

@@ -29,7 +29,7 @@
 
 #include "ident/batch_arx.hpp"
 #include "ident/batch_iv.hpp"
-#include "tests/support/test_signals.hpp"
+#include "testing/test_signals.hpp"
 
 namespace cmracd::ident {
 namespace {

@@ -18,7 +18,7 @@
 #include "ident/batch_iv.hpp"
 #include "ident/instrument_builder.hpp"
 #include "ident/riv.hpp"
-#include "tests/support/test_signals.hpp"
+#include "testing/test_signals.hpp"
 
 namespace cmracd::ident {
 namespace {

@@ -22,4 +22,4 @@ target_link_libraries(cmracd-ident PRIVATE cmracd_ident_tool cmracd_csv_series c
 
 add_executable(cmracd-ident-generate generate_main.cpp)
 target_include_directories(cmracd-ident-generate PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cmracd-ident-generate PRIVATE cmracd_ident cmracd_warnings)
+target_link_libraries(cmracd-ident-generate PRIVATE cmracd_ident cmracd_testing cmracd_warnings)

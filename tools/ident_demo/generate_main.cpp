@@ -6,7 +6,7 @@
 //   0.000896 is sigma ~ 0.03),
 // u a PRBS valve command u0 +- du, starting at the steady state of u0 (so
 // that the record looks like a run that was already at its operating point).
-// The signals come from tests/support/test_signals.hpp, the generators the
+// The signals come from testing/test_signals.hpp, the generators the
 // unit tests use, so the file and the tests agree on what "PRBS" means.
 //
 //   cmracd-ident-generate [--samples N] [--sigma S] [--hold H] [--u0 V] [--du V]
@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "ident/transfer_forms.hpp"
-#include "tests/support/test_signals.hpp"
+#include "testing/test_signals.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 // for a profile, identified from a recorded run (docs/identification.md,
 // "Commissioning a profile's prior").
 //
-// What the online identifier sees (control/cmrac_second_order.cpp): the ARX
+// What the online identifier sees (control/second_order/cmrac.cpp): the ARX
 // regression y(t) = phi(t)^T x + e(t), phi = [y(t-1), y(t-2), u(t-1), u(t-2)],
 // in per unit (y / (output_max - output_min), u / (input_max - input_min)),
 // averaged over blocks of M = adaptation_decimation ticks. The batch estimate

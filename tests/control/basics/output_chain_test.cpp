@@ -1,10 +1,10 @@
-#include "control/output_chain.hpp"
+#include "control/common/output_chain.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "control/prefilter.hpp"
+#include "control/common/prefilter.hpp"
 
 namespace cmracd::control {
 namespace {

@@ -1,11 +1,11 @@
-#include "control/pi_controller.hpp"
+#include "control/common/pi_controller.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "control/output_chain.hpp"
+#include "control/common/output_chain.hpp"
 
 namespace cmracd::control {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/reference_program.hpp"
+#include "control/common/reference_program.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "control/cmrac_first_order.hpp"
-#include "control/mrac_first_order.hpp"
+#include "control/first_order/cmrac.hpp"
+#include "control/first_order/mrac.hpp"
 #include "tests/control/support/first_order_plants.hpp"
 
 namespace cmracd::test {

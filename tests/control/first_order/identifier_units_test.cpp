@@ -1,4 +1,4 @@
-// The robust CMRAC-1's identifier runs in per unit (first_order_units.hpp)
+// The robust CMRAC-1's identifier runs in per unit (detail/units.hpp)
 // but is configured in engineering units. identifier_config_to_law must give
 // the same estimator (issue 10, 8a): fed the same data, the per-unit estimate
 // mapped back equals the engineering one at every step. The heater's
@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "control/first_order_identifier_units.hpp"
-#include "tests/support/test_signals.hpp"
+#include "control/first_order/detail/identifier_units.hpp"
+#include "testing/test_signals.hpp"
 
 namespace cmracd::control {
 namespace {

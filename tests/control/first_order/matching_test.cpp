@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "control/first_order_units.hpp"
+#include "control/first_order/detail/units.hpp"
 #include "tests/control/first_order/first_order_configs.hpp"
 
 namespace cmracd::test {

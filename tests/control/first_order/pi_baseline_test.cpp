@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <random>
 
-#include "control/pi_controller.hpp"
+#include "control/common/pi_controller.hpp"
 #include "tests/control/support/first_order_plants.hpp"
 
 namespace cmracd::control {

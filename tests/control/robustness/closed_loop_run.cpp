@@ -6,14 +6,14 @@
 #include <sstream>
 #include <variant>
 
-#include "control/output_chain.hpp"
-#include "control/prefilter.hpp"
-#include "control/reference_model.hpp"
-#include "control/reference_program.hpp"
+#include "control/common/output_chain.hpp"
+#include "control/common/prefilter.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/common/reference_program.hpp"
 #include "daemon/bench_factory.hpp"
 #include "tests/control/support/first_order_plants.hpp"
 #include "tests/control/support/plant_variants.hpp"
-#include "tests/control/support/water_brake_plant.hpp"
+#include "testing/water_brake_plant.hpp"
 
 namespace cmracd::robustness {
 

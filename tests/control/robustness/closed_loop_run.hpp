@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "config/profile.hpp"
-#include "control/pi_controller.hpp"
+#include "control/common/pi_controller.hpp"
 #include "tests/control/robustness/robustness_cases.hpp"
 
 namespace cmracd::robustness {

@@ -145,7 +145,7 @@ std::string theta0_override(BenchKind b, const InitialModel& m) {
     return "controller.identifier.theta0=[" + num(p) + ", " + num(m.gain_scale * 6.0 * (1.0 - p)) + ", " +
            num(20.0 * (1.0 - p)) + "]";
   }
-  // The seed's brake ARX (tests/control/support/water_brake_plant.hpp), per
+  // The seed's brake ARX (testing/water_brake_plant.hpp), per
   // unit over 0-5000 Nm / 0-10 V (B / 500); the poles scaled, B rescaled to
   // keep the static gain, the zero kept.
   const double a1 = -1.699, a2 = 0.6996;

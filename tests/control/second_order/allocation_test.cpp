@@ -3,9 +3,9 @@
 // constructor (which may allocate, e.g. for error messages) and the state copy.
 #include <gtest/gtest.h>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "testing/water_brake_configs.hpp"
 #include "tests/support/allocation_counter.hpp"
 
 namespace cmracd::control {

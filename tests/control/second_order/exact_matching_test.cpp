@@ -1,5 +1,5 @@
 // With the parameters held at theta* (adaptation disabled) and no saturation or
-// noise, the closed loop is W_m exactly (second_order_matching.hpp): y follows
+// noise, the closed loop is W_m exactly (matching.hpp): y follows
 // y_m to rounding, here 1e-9 per unit of full scale, for MRAC-2 and CMRAC-2 in
 // both forms, with and without the offset parameter.
 #include <gtest/gtest.h>
@@ -7,10 +7,10 @@
 #include <cmath>
 #include <iostream>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "tests/control/second_order/closed_loop.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "testing/second_order_closed_loop.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace cmracd::control {
 namespace {

@@ -2,7 +2,7 @@
 // (docs/control_second_order.md, "The 1 ms problem"):
 //  1. In closed loop with smooth set-points the 1-ms ARX model is not identifiable
 //     beyond its DC gain and dominant pole, even without noise: hence the warm start
-//     with a structured prior (control/second_order_prior.hpp).
+//     with a structured prior (control/second_order/prior.hpp).
 //  2. With 0.2 % FS noise a per-tick identifier is biased; block averages of the
 //     exact 1-ms regression (adaptation_decimation M) remove the bias: hence M = 20.
 //  3. Of RLS, RIV (external instruments y_m, r) and SL, only RLS with directional
@@ -14,11 +14,11 @@
 #include <iostream>
 #include <vector>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "control/plant_identifier.hpp"
-#include "tests/control/second_order/closed_loop.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "ident/plant_identifier.hpp"
+#include "testing/second_order_closed_loop.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace cmracd::control {
 namespace {

@@ -1,6 +1,6 @@
 // The product goal: robust CMRAC-2's RMS tracking error on the noisy (0.2 % FS),
 // gain-doubling water brake at most half a tuned PI's. The PI is the shared
-// control/pi_controller.hpp, tracking the same y_m (its second-order reference
+// control/common/pi_controller.hpp, tracking the same y_m (its second-order reference
 // model is W_m), with back-calculation anti-windup on the applied value.
 //
 // "Tuned" is a grid search over K_p and T_i on this very case (the PI is given
@@ -21,10 +21,10 @@
 #include <iostream>
 #include <limits>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/pi_controller.hpp"
-#include "tests/control/second_order/closed_loop.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/common/pi_controller.hpp"
+#include "testing/second_order_closed_loop.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace cmracd::control {
 namespace {

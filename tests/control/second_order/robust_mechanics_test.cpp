@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace cmracd::control {
 namespace {

@@ -1,15 +1,15 @@
 // The explicit matching solution and closed-loop estimation errors of
-// control/second_order_matching.hpp against the polynomial matching equation
+// control/second_order/matching.hpp against the polynomial matching equation
 // solved numerically here, and their gradients against finite differences.
-#include "control/second_order_matching.hpp"
+#include "control/second_order/matching.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <vector>
 
-#include "control/sensitivity_filters.hpp"
-#include "tests/control/support/water_brake_plant.hpp"
+#include "control/second_order/detail/sensitivity_filters.hpp"
+#include "testing/water_brake_plant.hpp"
 
 namespace cmracd::control {
 namespace {

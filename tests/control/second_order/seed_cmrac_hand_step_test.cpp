@@ -29,7 +29,7 @@
 //            = [0.6026718091, -0.1557734573, -0.0874027350, 0.0467472650].
 #include <gtest/gtest.h>
 
-#include "control/cmrac_second_order.hpp"
+#include "control/second_order/cmrac.hpp"
 
 namespace cmracd::control {
 namespace {

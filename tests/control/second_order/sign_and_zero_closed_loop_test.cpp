@@ -14,9 +14,9 @@
 #include <cmath>
 #include <iostream>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "tests/control/second_order/water_brake_configs.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "testing/water_brake_configs.hpp"
 
 namespace cmracd::control {
 namespace {

@@ -20,9 +20,9 @@
 #include <functional>
 #include <limits>
 
-#include "control/controller_io.hpp"
-#include "control/output_chain.hpp"
-#include "control/reference_model.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/output_chain.hpp"
+#include "control/common/reference_model.hpp"
 #include "ident/transfer_forms.hpp"
 
 namespace cmracd::test {

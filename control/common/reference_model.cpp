@@ -1,4 +1,4 @@
-#include "control/reference_model.hpp"
+#include "control/common/reference_model.hpp"
 
 #include <complex>
 

@@ -1,4 +1,4 @@
-#include "control/cmrac_second_order.hpp"
+#include "control/second_order/cmrac.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -262,7 +262,7 @@ std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
 }
 
 // Whether the certainty-equivalence pull may act on this update (the first order's
-// rule, control/cmrac_first_order.cpp usable()): not from an estimate held on the
+// rule, control/first_order/cmrac.cpp usable()): not from an estimate held on the
 // boundary of its admissible set (the data then say something the set forbids, and
 // the step would pull theta to the bound's theta*: issue 10, first order), not
 // towards a theta* outside the box, not on non-finite values, and not while the
@@ -327,6 +327,18 @@ void CmracSecondOrder<HasOffset>::finish(State& s, double u_work, double y_work,
   copy_to(t.estimates, t.n_estimates, identifier_.theta(s.identifier));
   copy_to(t.closed_loop_errors, t.n_closed_loop_errors, s.e_cl);
   t.flags = flags;
+}
+
+template <bool HasOffset>
+TelemetryColumns CmracSecondOrder<HasOffset>::telemetry_columns() {
+  if constexpr (HasOffset)
+    return {{"k", "theta1", "theta2", "theta0", "d"},
+            {"est_neg_a_p1", "est_neg_a_p2", "est_k_p", "est_k_p_b_p0", "est_c"},
+            {"e_k", "e_theta1", "e_theta2", "e_theta0", "e_d"}};
+  else
+    return {{"k", "theta1", "theta2", "theta0"},
+            {"est_neg_a_p1", "est_neg_a_p2", "est_k_p", "est_k_p_b_p0"},
+            {"e_k", "e_theta1", "e_theta2", "e_theta0"}};
 }
 
 template class CmracSecondOrder<false>;

@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/adaptation_form.hpp"
-#include "control/controller_io.hpp"
-#include "control/reference_model.hpp"
-#include "control/signal_scaling.hpp"
+#include "control/common/adaptation_form.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/common/signal_scaling.hpp"
 #include "ident/linear_algebra.hpp"
 
 namespace cmracd::control {

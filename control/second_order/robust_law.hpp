@@ -22,9 +22,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/controller_io.hpp"
-#include "control/robust_modifications.hpp"
-#include "control/second_order_matching.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/robust_modifications.hpp"
+#include "control/second_order/matching.hpp"
 
 namespace cmracd::control {
 
@@ -169,7 +169,7 @@ inline bool project_rho(double& rho, double sign, double rho_min, double rho_max
 }
 
 // CMRAC's indirect step: descend 1/2 |e_cl|^2, e_cl = D theta - c with D =
-// diag(grad) (second_order_matching.hpp), along the gradient D e_cl normalized
+// diag(grad) (matching.hpp), along the gradient D e_cl normalized
 // by D^T D (Gauss-Newton): theta <- theta - gamma_i e_cl ./ grad, i.e. every e_cl
 // component is multiplied by (1 - gamma_i): a descent step iff 0 < gamma_i < 2.
 // It moves theta a fraction gamma_i of the way to the certainty-equivalence theta.

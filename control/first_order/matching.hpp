@@ -18,8 +18,8 @@
 //   e_k     = b^ k - b_m           (=  k n_b + b_p phi_k,                 2.21)
 //   e_d     = b^ d + c^ - c_m      (offset extension, same construction)
 // All vanish at the true plant and theta*.
-#include "control/reference_model.hpp"
-#include "control/robust_modifications.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/common/robust_modifications.hpp"
 #include "ident/transfer_forms.hpp"
 
 namespace cmracd::control {

@@ -1,4 +1,4 @@
-#include "control/first_order_law.hpp"
+#include "control/first_order/direct_law.hpp"
 
 #include <cmath>
 #include <stdexcept>

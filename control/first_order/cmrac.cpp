@@ -1,10 +1,10 @@
-#include "control/cmrac_first_order.hpp"
+#include "control/first_order/cmrac.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "control/first_order_identifier_units.hpp"
+#include "control/first_order/detail/identifier_units.hpp"
 
 namespace cmracd::control {
 
@@ -105,7 +105,7 @@ void CmracFirstOrder<HasOffset>::validate() const {
 }
 
 template <bool HasOffset>
-typename CmracFirstOrder<HasOffset>::State CmracFirstOrder<HasOffset>::initial_state(double y0, double u0) const {
+typename CmracFirstOrder<HasOffset>::State CmracFirstOrder<HasOffset>::initial_state(double y0, double u0, double) const {
   const auto& units = law_.units();
   State s;
   s.law = law_.initial_state(y0, theta0_eng_);
@@ -276,6 +276,14 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
   t.n_estimates = static_cast<std::uint8_t>(kN);
   t.n_closed_loop_errors = static_cast<std::uint8_t>(kN);
   return u;
+}
+
+template <bool HasOffset>
+TelemetryColumns CmracFirstOrder<HasOffset>::telemetry_columns() {
+  if constexpr (HasOffset)
+    return {{"theta", "k", "d"}, {"est_neg_a_p", "est_b_p", "est_c"}, {"e_theta", "e_k", "e_d"}};
+  else
+    return {{"theta", "k"}, {"est_neg_a_p", "est_b_p"}, {"e_theta", "e_k"}};
 }
 
 template class CmracFirstOrder<false>;

@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/controller_io.hpp"
-#include "control/reference_model.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/reference_model.hpp"
 
 namespace cmracd::control {
 
@@ -50,9 +50,13 @@ class PiController {
 
   const PiConfig& config() const { return config_; }
 
-  // A bumpless start: the reference model in equilibrium at ym0 (the
-  // measured output, so y_m starts where the plant is) and the command u0.
-  PiState initial_state(double ym0, double u0) const;
+  // The start contract of every law (y0, u0, r0): a bumpless start with the
+  // reference model in equilibrium at the measured output y0 (so y_m starts
+  // where the plant is) and the integral at the command u0. r0 is not needed.
+  PiState initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
+
+  // kp, ki and the integral: ControlTelemetry's theta.
+  static TelemetryColumns telemetry_columns() { return {{"kp", "ki_per_s", "integral"}, {}, {}}; }
 
   double step(PiState& s, const ControlInput& in) const;
 

@@ -1,9 +1,9 @@
-#include "control/mrac_first_order.hpp"
+#include "control/first_order/mrac.hpp"
 
 namespace cmracd::control {
 
 template <bool HasOffset>
-typename MracFirstOrder<HasOffset>::State MracFirstOrder<HasOffset>::initial_state(double y0) const {
+typename MracFirstOrder<HasOffset>::State MracFirstOrder<HasOffset>::initial_state(double y0, double, double) const {
   State s;
   s.law = law_.initial_state(y0, law_.config().theta0);
   s.telemetry.ym = y0;
@@ -31,6 +31,12 @@ double MracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const {
   t.n_estimates = 0;
   t.n_closed_loop_errors = 0;
   return u;
+}
+
+template <bool HasOffset>
+TelemetryColumns MracFirstOrder<HasOffset>::telemetry_columns() {
+  if constexpr (HasOffset) return {{"theta", "k", "d"}, {}, {}};
+  else return {{"theta", "k"}, {}, {}};
 }
 
 template class MracFirstOrder<false>;

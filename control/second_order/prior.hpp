@@ -28,7 +28,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/second_order_matching.hpp"
+#include "control/second_order/matching.hpp"
 
 namespace cmracd::control {
 

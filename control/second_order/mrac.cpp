@@ -1,4 +1,4 @@
-#include "control/mrac_second_order.hpp"
+#include "control/second_order/mrac.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -138,6 +138,12 @@ void MracSecondOrder<HasOffset>::finish(State& s, double u_work, double y_work, 
   t.n_estimates = 0;
   t.n_closed_loop_errors = 0;
   t.flags = flags;
+}
+
+template <bool HasOffset>
+TelemetryColumns MracSecondOrder<HasOffset>::telemetry_columns() {
+  if constexpr (HasOffset) return {{"k", "theta1", "theta2", "theta0", "d"}, {}, {}};
+  else return {{"k", "theta1", "theta2", "theta0"}, {}, {}};
 }
 
 template class MracSecondOrder<false>;

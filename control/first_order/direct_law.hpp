@@ -26,11 +26,11 @@
 #include <cstdint>
 #include <limits>
 
-#include "control/adaptation_form.hpp"
-#include "control/controller_io.hpp"
-#include "control/first_order_units.hpp"
-#include "control/reference_model.hpp"
-#include "control/robust_modifications.hpp"
+#include "control/common/adaptation_form.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/first_order/detail/units.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/common/robust_modifications.hpp"
 
 namespace cmracd::control {
 

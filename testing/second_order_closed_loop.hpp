@@ -13,10 +13,10 @@
 #include <functional>
 #include <vector>
 
-#include "control/controller_io.hpp"
-#include "control/prefilter.hpp"
-#include "control/reference_model.hpp"
-#include "tests/control/support/water_brake_plant.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/prefilter.hpp"
+#include "control/common/reference_model.hpp"
+#include "testing/water_brake_plant.hpp"
 
 namespace cmracd::test {
 

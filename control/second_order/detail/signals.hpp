@@ -11,8 +11,8 @@
 // of the spec then holds sample by sample, for any applied u.
 #include <array>
 
-#include "control/reference_model.hpp"
-#include "control/sensitivity_filters.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/second_order/detail/sensitivity_filters.hpp"
 #include "ident/linear_algebra.hpp"
 
 namespace cmracd::control {

@@ -2,7 +2,7 @@
 // Combined MRAC of first order, seed §2.1.3 eq. (2.15)-(2.25): the direct law
 // of MRAC plus an online identifier (RLS, RIV or SL: CMRAC-RLS, -RIV, -SL)
 // whose estimates enter the parameter update through the closed-loop
-// estimation errors e_theta, e_k (, e_d) of first_order_matching.hpp.
+// estimation errors e_theta, e_k (, e_d) of matching.hpp.
 //
 // seed form (raw units, eq. 2.24-2.25, dead zone 2.52 on |e_c|):
 //   theta(t) = theta(t-1) - gamma sgn(b_p) [e_c(t) y(t) + e_theta(t)]
@@ -23,9 +23,9 @@
 //   told the applied u, so the indirect step stays correct).
 #include <cstdint>
 
-#include "control/controller_io.hpp"
-#include "control/first_order_law.hpp"
-#include "control/plant_identifier.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/first_order/direct_law.hpp"
+#include "ident/plant_identifier.hpp"
 #include "ident/arx_admissible_set.hpp"
 
 namespace cmracd::control {
@@ -72,8 +72,13 @@ class CmracFirstOrder {
   const Config& config() const { return config_; }
   const Identifier& identifier() const { return identifier_; }
 
-  // Plant output y0 and input u0 before the first tick; y_m(0) = y0.
-  State initial_state(double y0, double u0 = 0.0) const;
+  // The start contract of every law: output y0, command u0 and reference r0 at
+  // the operating point; y_m(0) = y0. The first-order regressors hold y and u
+  // only, so r0 is not needed.
+  State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
+
+  // theta [theta, k (, d)], the ARX estimates [-a_p, b_p (, c)] and e_cl, engineering units.
+  static TelemetryColumns telemetry_columns();
 
   // u(t) in engineering units, before the output chain.
   double step(State& s, const ControlInput& in) const;

@@ -12,8 +12,8 @@
 //   theta = theta' S_u / S_y,  k = k' S_u / S_y,  d = m_u + S_u d' - m_y (theta + k).
 // Without an offset parameter nothing can absorb the constants C and c_m, so
 // the ranges must then start at zero (checked by the laws' configuration).
-#include "control/first_order_matching.hpp"
-#include "control/signal_scaling.hpp"
+#include "control/first_order/matching.hpp"
+#include "control/common/signal_scaling.hpp"
 
 namespace cmracd::control {
 

@@ -1,4 +1,4 @@
-#include "control/pi_controller.hpp"
+#include "control/common/pi_controller.hpp"
 
 #include <cmath>
 
@@ -33,11 +33,11 @@ PiController::PiController(const PiConfig& config) : config_(config) {
     throw std::invalid_argument("PI: anti-windup tracking time must be >= the period, or the correction overshoots");
 }
 
-PiState PiController::initial_state(double ym0, double u0) const {
+PiState PiController::initial_state(double y0, double u0, double) const {
   PiState s;
-  s.r_prev = ym0;
-  s.ym1 = steady_state(config_.first, ym0);
-  s.ym2 = steady_state(config_.second, ym0);
+  s.r_prev = y0;
+  s.ym1 = steady_state(config_.first, y0);
+  s.ym2 = steady_state(config_.second, y0);
   s.integral = u0;  // e = 0 at equilibrium: the integral carries the whole command
   s.v_prev = u0;
   return s;

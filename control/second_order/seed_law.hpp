@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/controller_io.hpp"
-#include "control/second_order_matching.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/second_order/matching.hpp"
 
 namespace cmracd::control {
 

@@ -4,7 +4,7 @@
 //   seed:   u = theta^T varpi (2.9), theta <- theta - gamma sgn(k_p) e_c varpi per tick
 //           (2.10)-(2.13), optional dead zone (2.52); engineering units.
 //   robust: per-unit signals; the time-aligned normalized augmented-error law
-//           (second_order_robust_law.hpp) with rho^ = k_p/k_m adapted, projection,
+//           (robust_law.hpp) with rho^ = k_p/k_m adapted, projection,
 //           leakage, dead zone, freezing while the actuator was limited or
 //           adaptation is disabled; once every adaptation_decimation ticks on
 //           block averages.
@@ -12,16 +12,16 @@
 // allocates nothing and reads no clock.
 #include <cstdint>
 
-#include "control/adaptation_form.hpp"
-#include "control/controller_io.hpp"
-#include "control/reference_model.hpp"
-#include "control/robust_modifications.hpp"
-#include "control/second_order_common.hpp"
-#include "control/second_order_matching.hpp"
-#include "control/second_order_robust_law.hpp"
-#include "control/second_order_seed_law.hpp"
-#include "control/second_order_signals.hpp"
-#include "control/signal_scaling.hpp"
+#include "control/common/adaptation_form.hpp"
+#include "control/common/controller_io.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/common/robust_modifications.hpp"
+#include "control/second_order/detail/common.hpp"
+#include "control/second_order/matching.hpp"
+#include "control/second_order/robust_law.hpp"
+#include "control/second_order/seed_law.hpp"
+#include "control/second_order/detail/signals.hpp"
+#include "control/common/signal_scaling.hpp"
 
 namespace cmracd::control {
 
@@ -70,6 +70,9 @@ class MracSecondOrder {
   // (a prefilter started at y0). r0 (the first reference) is not needed for that:
   // kept so that callers passing it compile.
   State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
+
+  // theta [k, theta1, theta2, theta0 (, d)]: ControlTelemetry's theta.
+  static TelemetryColumns telemetry_columns();
 
   // u(t) in engineering units; updates s.telemetry. A non-finite y, r or u_applied_prev
   // leaves the state untouched and returns the last command (flag kInputRejected).

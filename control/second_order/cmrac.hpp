@@ -4,7 +4,7 @@
 // estimates (RLS, RIV or SL on the ARX model of eq. 2.27), in two forms
 // (docs/control_second_order.md):
 //   seed:   per tick, engineering units; laws (2.40)-(2.43) with N_c = 1 + omega_bar^T omega_bar,
-//           e_cl from the current estimates (second_order_matching.hpp), optional coupling
+//           e_cl from the current estimates (matching.hpp), optional coupling
 //           of e_cl into the identifier (2.36)-(2.39) (gamma_couple), dead zone (2.52).
 //   robust: per unit; the augmented-error direct law with rho^ = k^_p / k_m taken from the
 //           identifier, then the indirect step (Gauss-Newton descent of 1/2 |e_cl|^2, gain in
@@ -18,17 +18,17 @@
 // The tick allocates nothing and reads no clock.
 #include <cstdint>
 
-#include "control/adaptation_form.hpp"
-#include "control/controller_io.hpp"
-#include "control/plant_identifier.hpp"
+#include "control/common/adaptation_form.hpp"
+#include "control/common/controller_io.hpp"
+#include "ident/plant_identifier.hpp"
 #include "ident/arx_admissible_set.hpp"
-#include "control/reference_model.hpp"
-#include "control/second_order_common.hpp"
-#include "control/second_order_matching.hpp"
-#include "control/second_order_robust_law.hpp"
-#include "control/second_order_seed_law.hpp"
-#include "control/second_order_signals.hpp"
-#include "control/signal_scaling.hpp"
+#include "control/common/reference_model.hpp"
+#include "control/second_order/detail/common.hpp"
+#include "control/second_order/matching.hpp"
+#include "control/second_order/robust_law.hpp"
+#include "control/second_order/seed_law.hpp"
+#include "control/second_order/detail/signals.hpp"
+#include "control/common/signal_scaling.hpp"
 
 namespace cmracd::control {
 
@@ -113,6 +113,10 @@ class CmracSecondOrder {
   // histories at (y0, u0), so e_c(0) = 0 (bumpless). r0 (the first reference) is not
   // needed for that: kept so that callers passing it compile.
   State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
+
+  // theta [k, theta1, theta2, theta0 (, d)], the ARX estimates
+  // [-a_p1, -a_p2, k_p, k_p b_p0 (, c)] and e_cl (in theta's order).
+  static TelemetryColumns telemetry_columns();
 
   // u(t) in engineering units; updates s.telemetry. A non-finite y, r or u_applied_prev
   // leaves the state untouched and returns the last command (flag kInputRejected).

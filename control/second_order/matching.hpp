@@ -20,7 +20,7 @@
 // Each is affine in its own parameter: de/dtheta = diag(k^_p, 1, k^_p, k^_p, k^_p (1 + b_m0)).
 #include <cmath>
 
-#include "control/reference_model.hpp"
+#include "control/common/reference_model.hpp"
 #include "ident/linear_algebra.hpp"
 #include "ident/transfer_forms.hpp"
 

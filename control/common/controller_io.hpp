@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace cmracd::control {
 
@@ -82,6 +84,15 @@ struct ControlTelemetry {
   std::uint8_t n_closed_loop_errors = 0;
   std::uint32_t flags = 0;
   IndirectStep indirect = IndirectStep::not_due;  // set by CMRAC laws on each update tick
+};
+
+// The log's column names for ControlTelemetry's arrays, in their order: each
+// law names its own (Law::telemetry_columns()), so that the daemon's log and
+// the law cannot disagree on what theta[i] is. Built at configure time only.
+struct TelemetryColumns {
+  std::vector<std::string> parameters;
+  std::vector<std::string> estimates;
+  std::vector<std::string> closed_loop_errors;
 };
 
 }  // namespace cmracd::control

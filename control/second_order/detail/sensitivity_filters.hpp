@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/reference_model.hpp"
+#include "control/common/reference_model.hpp"
 
 namespace cmracd::control {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The first-order identifier's configuration in the robust law's per-unit
-// coordinates (first_order_units.hpp): the same estimator, so that a profile's
+// coordinates (detail/units.hpp): the same estimator, so that a profile's
 // engineering theta0 / P0 mean what they say whatever the scaling.
 //
 // RLS and RIV are equivariant under the affine map theta' = J theta + j0 when
@@ -9,14 +9,14 @@
 // tests/control/first_order/identifier_units_test.cpp checks the estimates
 // agree at every step. (CMRAC-1 feeds RIV's external instrument r in u's slot
 // scaled as an output: the engineering twin then sees r' = m_u + (S_u/S_y)
-// (r - m_y), cmrac_first_order.cpp says why.)
+// (r - m_y), first_order/cmrac.cpp says why.)
 // The covariance guard's limits are on trace(P), which the map scales: they are
 // scaled by trace(P0') / trace(P0), so a P0 the guard accepts in engineering is
 // accepted in per unit. SL (normalized gradient, seed eq. 2.64) is not
 // equivariant under a non-orthogonal map; its theta0 is mapped, its gains are
 // per-unit gains.
-#include "control/first_order_units.hpp"
-#include "control/plant_identifier.hpp"
+#include "control/first_order/detail/units.hpp"
+#include "ident/plant_identifier.hpp"
 
 namespace cmracd::control {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The configurations the second-order tests and benchmarks run on the seed's
-// water brake at 1 ms (tests/control/support/water_brake_plant.hpp).
+// water brake at 1 ms (testing/water_brake_plant.hpp).
 //
 // Reference model: poles 0.70 and exp(-1 ms / 50 ms) = 0.9802, b_m0 = 0, unity DC gain.
 // The fast pole is the plant's own (from the offline ARX model): placing both
@@ -10,11 +10,11 @@
 // time constant 10 times faster than the plant's 0.5 s.
 #include <cmath>
 
-#include "control/cmrac_second_order.hpp"
-#include "control/mrac_second_order.hpp"
-#include "control/second_order_matching.hpp"
-#include "control/second_order_prior.hpp"
-#include "tests/control/support/water_brake_plant.hpp"
+#include "control/second_order/cmrac.hpp"
+#include "control/second_order/mrac.hpp"
+#include "control/second_order/matching.hpp"
+#include "control/second_order/prior.hpp"
+#include "testing/water_brake_plant.hpp"
 
 namespace cmracd::test {
 
@@ -93,7 +93,7 @@ inline control::MracSecondOrderConfig<false> water_brake_mrac_robust(int decimat
 
 // Robust CMRAC-2: RLS with directional forgetting lambda' = 0.95 per 20-ms block (memory
 // ~0.4 s), warm-started at the nominal per-unit model with the structured prior of
-// control/second_order_prior.hpp (gain uncertain, poles and zero as identified offline).
+// control/second_order/prior.hpp (gain uncertain, poles and zero as identified offline).
 // Measured on the noisy gain doubling: lambda' = 0.99 recovers in ~3 set-point steps
 // (RMS 18.3 Nm over 60 s), 0.95 within the first step (16.9 Nm); at M = 10, lambda' = 0.9
 // is too noisy and bursts (theta up to 18, 32 Nm).
