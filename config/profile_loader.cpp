@@ -6,6 +6,7 @@
 #include "config/exact_numbers.hpp"
 #include "config/profile.hpp"
 #include "config/profile_file.hpp"
+#include "config/profile_keys.hpp"
 #include "config/program_section.hpp"
 #include "config/quoted_text.hpp"
 #include "config/set_override.hpp"
@@ -70,12 +71,9 @@ int line_at(const std::string& text, std::size_t offset) {
 
 control::OutputChainConfig parse_output(const YamlSection& o, double period_s) {
   control::OutputChainConfig c;
-  c.u_min = o.number("min", Range::any());
-  c.u_max = o.number("max", Range::any());
+  output_keys().read(o, c);
   if (!(c.u_max > c.u_min)) o.fail("max", "must be greater than output.min");
-  c.rate_limit_per_s = o.number_or("rate_limit_per_s", std::numeric_limits<double>::infinity(), Range::positive());
   c.period_s = period_s;
-  o.finish();
   return c;
 }
 
@@ -163,22 +161,7 @@ Profile parse_document(const YAML::Node& doc, const std::string& file) {
   p.file = file;
   p.name = root.text_or("profile", file);
 
-  const YamlSection loop = root.section("loop");
-  p.period_s = loop.number("period_s", Range::closed(1e-5, 60.0));
-  p.measured_channel = loop.text("measured_channel");
-  p.actuator_channel = loop.text("actuator_channel");
-  p.speed_channel = loop.text_or("speed_channel", "");
-  // The daemon finds these in the driver; an empty speed channel would read as "none".
-  for (const char* key : {"measured_channel", "actuator_channel", "speed_channel"})
-    if (loop.has(key) && loop.text(key).empty()) loop.fail(key, "must name a channel of the driver, got an empty text");
-  if (const auto rt = loop.section_if("realtime")) {
-    p.realtime.priority = static_cast<int>(rt->integer_or("priority", 0, 0, 99));
-    p.realtime.lock_memory = rt->boolean_or("lock_memory", false);
-    p.realtime.cpu = static_cast<int>(rt->integer_or("cpu", -1, -1, 1023));
-    p.realtime.cpu_dma_latency_us = static_cast<int>(rt->integer_or("cpu_dma_latency_us", -1, -1, 100000));
-    rt->finish();
-  }
-  loop.finish();
+  loop_keys().read(root.section("loop"), p);
 
   p.hal = parse_hal(root.section("hal"), p.period_s);
   const ReferenceSettings ref = parse_reference(root.section("reference"), p.period_s);
@@ -190,16 +173,8 @@ Profile parse_document(const YAML::Node& doc, const std::string& file) {
   p.output = parse_output(root.section("output"), p.period_s);
   p.supervisor = parse_supervisor(root.section_if("supervisor"), p.period_s);
 
-  if (const auto log = root.section_if("log")) {
-    p.log.decimation = static_cast<int>(log->integer_or("decimation", 1, 1, 1000000));
-    p.log.ring_capacity = static_cast<std::size_t>(log->integer_or("ring_capacity", 1 << 16, 16, 1 << 24));
-    log->finish();
-  }
-  if (const auto s = root.section_if("summary")) {
-    p.summary.warmup_s = s->number_or("warmup_s", 0.0, Range::non_negative());
-    p.summary.settling_band = s->number_or("settling_band", 0.02, Range::open(0.0, 1.0));
-    s->finish();
-  }
+  if (const auto log = root.section_if("log")) log_keys().read(*log, p.log);
+  if (const auto s = root.section_if("summary")) summary_keys().read(*s, p.summary);
   root.finish();
   return p;
 }
@@ -216,11 +191,8 @@ std::string describe(const Profile& p) {
   // or a '#' cannot end the comment or add a key of its own.
   os << "# resolved profile " << quoted_text(p.name) << " (from " << quoted_text(p.file) << ")\nprofile: "
      << quoted_text(p.name) << "\n";
-  os << "loop:\n  period_s: " << p.period_s << "\n  measured_channel: " << quoted_text(p.measured_channel)
-     << "\n  actuator_channel: " << quoted_text(p.actuator_channel) << "\n";
-  if (!p.speed_channel.empty()) os << "  speed_channel: " << quoted_text(p.speed_channel) << "\n";
-  os << "  realtime: {priority: " << p.realtime.priority << ", lock_memory: " << (p.realtime.lock_memory ? "true" : "false")
-     << ", cpu: " << p.realtime.cpu << ", cpu_dma_latency_us: " << p.realtime.cpu_dma_latency_us << "}\n";
+  os << "loop:\n";
+  loop_keys().write(os, p, 2);
   YAML::Node hal_doc;
   hal_doc["hal"] = hal_to_yaml(p.hal);
   YAML::Emitter hal_out;  // yaml-cpp quotes what needs it; non-ASCII escaped, as quoted_text does
@@ -229,11 +201,13 @@ std::string describe(const Profile& p) {
   os << hal_out.c_str() << "\n";
   describe_reference(os, p.program, p.prefilter);
   os << describe(p.controller);
-  os << "output:\n  min: " << p.output.u_min << "\n  max: " << p.output.u_max << "\n";
-  if (std::isfinite(p.output.rate_limit_per_s)) os << "  rate_limit_per_s: " << p.output.rate_limit_per_s << "\n";
+  os << "output:\n";
+  output_keys().write(os, p.output, 2);
   os << describe(p.supervisor);
-  os << "log:\n  decimation: " << p.log.decimation << "\n  ring_capacity: " << p.log.ring_capacity << "\n";
-  os << "summary:\n  warmup_s: " << p.summary.warmup_s << "\n  settling_band: " << p.summary.settling_band << "\n";
+  os << "log:\n";
+  log_keys().write(os, p.log, 2);
+  os << "summary:\n";
+  summary_keys().write(os, p.summary, 2);
   return os.str();
 }
 

@@ -1,2 +1,3 @@
 # Command-line tools around the libraries (the daemon itself lives in daemon/).
 add_subdirectory(ident_demo)
+add_subdirectory(config_docs)

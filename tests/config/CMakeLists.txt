@@ -1,5 +1,5 @@
 cmracd_add_test(config_tests SOURCES yaml_section_test.cpp hal_section_test.cpp controller_section_test.cpp
-  socketcan_section_test.cpp realtime_section_test.cpp strict_input_test.cpp
+  socketcan_section_test.cpp realtime_section_test.cpp strict_input_test.cpp key_table_test.cpp
   LIBS cmracd_config cmracd_control cmracd_hal)
 target_compile_definitions(config_tests PRIVATE CMRACD_PROFILES_DIR="${PROJECT_SOURCE_DIR}/config/profiles")
 # The command line's strict input (daemon/command_line.*).
@@ -23,3 +23,8 @@ set_tests_properties(config.fuzz PROPERTIES TIMEOUT 300)
 add_test(NAME config.fuzz_self_test
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fuzz_config.py
                  --driver $<TARGET_FILE:cmracd-config-fuzz> --self-test)
+
+# The docs' key tables are the declarations' (config/doc_tables.hpp): fails
+# while docs/configuration*.md and config/ differ (bash scripts/config_docs.sh).
+file(GLOB CMRACD_CONFIG_DOCS ${PROJECT_SOURCE_DIR}/docs/configuration*.md)
+add_test(NAME config.docs_tables COMMAND cmracd-config-docs --check ${CMRACD_CONFIG_DOCS})

@@ -41,7 +41,7 @@ TEST(RealtimeSection, ParsesAndIsWrittenBack) {
   EXPECT_TRUE(p.realtime.lock_memory);
   EXPECT_EQ(p.realtime.cpu, 1);
   EXPECT_EQ(p.realtime.cpu_dma_latency_us, -1);
-  EXPECT_NE(describe(p).find("realtime: {priority: 80, lock_memory: true, cpu: 1, cpu_dma_latency_us: -1}"),
+  EXPECT_NE(describe(p).find("  realtime:\n    priority: 80\n    lock_memory: true\n    cpu: 1\n    cpu_dma_latency_us: -1\n"),
             std::string::npos)
       << describe(p);
 }

@@ -1,0 +1,227 @@
+#pragma once
+// One declaration per profile key (issue 11): its name, the struct field it
+// fills, its rule, unit and one-line meaning. The default is not written
+// here: it is the field's value in a default-constructed struct, so the C++
+// states it once. The same declaration
+//   reads the key         read(section, value): checked, then finish() refuses unknown keys;
+//   writes it back        write(os, value, indent): the --check-config form, exact numbers;
+//   documents it          rows(): the tables of docs/configuration*.md, which
+//                         cmracd-config-docs prints and tests/config/docs_tables_test.cpp
+//                         compares with the docs.
+// Rules between keys (max > min) stay with the code that reads the table.
+//
+//   KeyTable<SummarySettings> t;
+//   t.number("warmup_s", &SummarySettings::warmup_s, Range::non_negative(), "s",
+//            "RMS, IAE and max |e_c| ignore the ticks before this");
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config/exact_numbers.hpp"
+#include "config/quoted_text.hpp"
+#include "config/yaml_section.hpp"
+
+namespace cmracd::config {
+
+// One row of a generated docs table.
+struct KeyRow {
+  std::string key;      // dotted below the table's section, e.g. "realtime.priority"
+  std::string type;     // number, integer, boolean, text
+  std::string unit;     // "s", "—" when it has none
+  std::string fallback; // the default as the docs show it, or "required"
+  std::string allowed;  // the rule, as the docs show it
+  std::string meaning;
+};
+
+enum class Presence { optional, required };
+
+template <class S>
+class KeyTable {
+ public:
+  // A finite number within `rule`.
+  KeyTable& number(std::string name, double S::*field, Range rule, std::string unit, std::string meaning,
+                   Presence presence = Presence::optional) {
+    Key k = make(std::move(name), "number", std::move(unit), std::move(meaning), presence);
+    k.allowed = allowed_text(rule);
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v) {
+      if (presence == Presence::required || s.has(key)) v.*field = s.number(key, rule);
+    };
+    k.write = [=](std::ostream& os, const S& v) { os << v.*field; };
+    k.is_set = [=](const S& v) { return std::isfinite(v.*field); };
+    k.fallback = [=](const S& v) { return shown(v.*field); };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // An integer in [min, max], stored in any integral field.
+  template <class Int>
+  KeyTable& integer(std::string name, Int S::*field, long min, long max, std::string unit, std::string meaning) {
+    Key k = make(std::move(name), "integer", std::move(unit), std::move(meaning), Presence::optional);
+    k.allowed = integer_text(min) + " .. " + integer_text(max);
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v) {
+      v.*field = static_cast<Int>(s.integer_or(key, static_cast<long>(v.*field), min, max));
+    };
+    k.write = [=](std::ostream& os, const S& v) { os << v.*field; };
+    k.fallback = [=](const S& v) { return integer_text(static_cast<long>(v.*field)); };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  KeyTable& boolean(std::string name, bool S::*field, std::string meaning) {
+    Key k = make(std::move(name), "boolean", "", std::move(meaning), Presence::optional);
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v) { v.*field = s.boolean_or(key, v.*field); };
+    k.write = [=](std::ostream& os, const S& v) { os << (v.*field ? "true" : "false"); };
+    k.fallback = [=](const S& v) { return std::string(v.*field ? "true" : "false"); };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // A non-empty text (an empty one would read as "none" where "none" is the default).
+  KeyTable& text(std::string name, std::string S::*field, std::string allowed, std::string meaning,
+                 Presence presence = Presence::optional) {
+    Key k = make(std::move(name), "text", "", std::move(meaning), presence);
+    k.allowed = allowed;
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v) {
+      if (presence == Presence::optional && !s.has(key)) return;
+      v.*field = s.text(key);
+      if ((v.*field).empty()) s.fail(key, "must not be empty (" + allowed + "), got an empty text");
+    };
+    k.write = [=](std::ostream& os, const S& v) { os << quoted_text(v.*field); };
+    k.is_set = [=](const S& v) { return !(v.*field).empty(); };
+    k.fallback = [=](const S& v) { return (v.*field).empty() ? std::string("none") : v.*field; };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // A mapping below this one, declared by its own table (rows are prefixed "name.").
+  template <class Sub>
+  KeyTable& section(std::string name, Sub S::*field, const KeyTable<Sub>& sub) {
+    Key k = make(std::move(name), "mapping", "", "", Presence::optional);
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v) {
+      if (const auto child = s.section_if(key)) sub.read(*child, v.*field);
+    };
+    k.write_block = [=](std::ostream& os, const S& v, int indent) { sub.write(os, v.*field, indent); };
+    k.sub_rows = [=]() { return sub.rows(); };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // Docs only: what the default means, shown after it ("0 (normal scheduler)"),
+  // or the whole default cell when the value itself says nothing ("no limit").
+  KeyTable& default_means(std::string note) {
+    keys_.back().default_note = std::move(note);
+    return *this;
+  }
+  KeyTable& default_shown_as(std::string text) {
+    keys_.back().default_text = std::move(text);
+    return *this;
+  }
+  // Docs only: the rule in words where the range alone does not say it.
+  KeyTable& allowed(std::string text) {
+    keys_.back().allowed = std::move(text);
+    return *this;
+  }
+
+  // Every declared key from `s` into `v` (absent keys keep v's values), then
+  // refuses the keys nobody declared.
+  void read(const YamlSection& s, S& v) const {
+    for (const Key& k : keys_) k.read(s, v);
+    s.finish();
+  }
+
+  // "key: value" lines at `indent` spaces; an optional key without a value
+  // (NaN, empty text) is left out, so that it reads back unset.
+  void write(std::ostream& os, const S& v, int indent) const {
+    const std::string pad(static_cast<std::size_t>(indent), ' ');
+    for (const Key& k : keys_) {
+      if (k.write_block) {
+        os << pad << k.name << ":\n";
+        k.write_block(os, v, indent + 2);
+        continue;
+      }
+      if (k.is_set && !k.is_set(v)) continue;
+      os << pad << k.name << ": ";
+      k.write(os, v);
+      os << "\n";
+    }
+  }
+
+  // The docs table's rows, defaults from a default-constructed S.
+  std::vector<KeyRow> rows() const {
+    const S defaults{};
+    std::vector<KeyRow> out;
+    for (const Key& k : keys_) {
+      if (k.sub_rows) {
+        for (KeyRow r : k.sub_rows()) {
+          r.key = k.name + "." + r.key;
+          out.push_back(std::move(r));
+        }
+        continue;
+      }
+      std::string fallback = k.presence == Presence::required ? "required"
+                             : !k.default_text.empty()       ? k.default_text
+                                                             : k.fallback(defaults);
+      if (!k.default_note.empty()) fallback += " (" + k.default_note + ")";
+      out.push_back({k.name, k.type, k.unit.empty() ? "—" : k.unit, fallback, k.allowed, k.meaning});
+    }
+    return out;
+  }
+
+ private:
+  struct Key {
+    std::string name, type, unit, meaning, allowed, default_note, default_text;
+    Presence presence = Presence::optional;
+    std::function<void(const YamlSection&, S&)> read;
+    std::function<void(std::ostream&, const S&)> write;
+    std::function<void(std::ostream&, const S&, int)> write_block;
+    std::function<bool(const S&)> is_set;
+    std::function<std::string(const S&)> fallback;
+    std::function<std::vector<KeyRow>()> sub_rows;
+  };
+
+  static Key make(std::string name, std::string type, std::string unit, std::string meaning, Presence p) {
+    Key k;
+    k.name = std::move(name);
+    k.type = std::move(type);
+    k.unit = std::move(unit);
+    k.meaning = std::move(meaning);
+    k.presence = p;
+    return k;
+  }
+  static std::string shown(double v) {
+    if (std::isinf(v)) return v > 0 ? "unbounded" : "-unbounded";
+    if (std::isnan(v)) return "unset";
+    std::ostringstream os;
+    use_exact_numbers(os);
+    os << v;
+    return os.str();
+  }
+  static std::string integer_text(long v) { return std::to_string(v); }
+  // Range::describe() without its "must be ": "> 0", "in [1e-05, 60]".
+  static std::string allowed_text(const Range& r) {
+    std::string d = r.describe();
+    const std::string lead = "must be ";
+    if (d.rfind(lead, 0) == 0) d = d.substr(lead.size());
+    return d;
+  }
+
+  std::vector<Key> keys_;
+};
+
+// A docs table: "| key | type | unit | default | allowed | meaning |" and its
+// rows, keys in backticks, as docs/configuration*.md hold them.
+std::string markdown_table(const std::vector<KeyRow>& rows);
+
+}  // namespace cmracd::config
