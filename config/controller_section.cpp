@@ -63,19 +63,23 @@ ControllerSpec parse_controller(const YamlSection& c, double period_s) {
     spec.type = type == "mrac" ? ControllerType::mrac : ControllerType::cmrac;
     spec.order = static_cast<int>(c.integer("order", 1, 2));
     const bool mrac = spec.type == ControllerType::mrac;
+    // HasOffset, both orders: a constant d in the law matches a plant with an
+    // operating-point offset (and a per-unit range that does not start at 0).
+    const bool offset = c.boolean_or("offset", false);
     if (spec.order == 1) {
-      // HasOffset: a constant d in the law matches a plant with an operating-point offset.
-      const bool offset = c.boolean_or("offset", false);
       if (mrac)
         spec.law = offset ? LawConfig{parse_mrac_first_order<true>(c, period_s)}
                           : LawConfig{parse_mrac_first_order<false>(c, period_s)};
       else
         spec.law = offset ? LawConfig{parse_cmrac_first_order<true>(c, period_s)}
                           : LawConfig{parse_cmrac_first_order<false>(c, period_s)};
-    } else if (mrac)
-      spec.law = parse_mrac_second_order(c, period_s);
-    else
-      spec.law = parse_cmrac_second_order(c, period_s);
+    } else if (mrac) {
+      spec.law = offset ? LawConfig{parse_mrac_second_order<true>(c, period_s)}
+                        : LawConfig{parse_mrac_second_order<false>(c, period_s)};
+    } else {
+      spec.law = offset ? LawConfig{parse_cmrac_second_order<true>(c, period_s)}
+                        : LawConfig{parse_cmrac_second_order<false>(c, period_s)};
+    }
   }
   c.finish();
   return spec;

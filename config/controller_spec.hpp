@@ -26,7 +26,8 @@ const char* to_string(ControllerType t);
 using LawConfig = std::variant<control::PiConfig, control::MracSecondOrderConfig<false>,
                                control::CmracSecondOrderConfig<false>, control::FirstOrderLawConfig<false>,
                                control::FirstOrderLawConfig<true>, control::CmracFirstOrderConfig<false>,
-                               control::CmracFirstOrderConfig<true>>;
+                               control::CmracFirstOrderConfig<true>, control::MracSecondOrderConfig<true>,
+                               control::CmracSecondOrderConfig<true>>;
 
 struct ControllerSpec {
   ControllerType type = ControllerType::pi;

@@ -54,73 +54,42 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
   if (rm.order != control::ReferenceModelOrder::first)
     c.fail("reference_model", "a first-order law needs reference_model.order: 1");
   law.reference_model = rm.first;
+  c.refuse_renamed("k_p_sign", "plant.gain_sign");
   const bool robust = law.form == control::AdaptationForm::robust;
 
   // What is known of b_p (engineering units: output units per input unit per tick).
-  // Required with the robust form (b_abs_max); the seed form needs only the sign (default +1).
+  // Required with the robust form (gain_abs_max); the seed form needs only the sign (default +1).
   if (const auto plant = robust ? std::optional<YamlSection>(c.section("plant")) : c.section_if("plant")) {
     const YamlSection& p = *plant;
-    const long sign = p.integer_or("b_sign", 1, -1, 1);
-    if (sign == 0) p.fail("b_sign", "must be +1 or -1 (the known sign of the plant's b_p, seed eq. 2.4)");
-    law.plant.b_sign = static_cast<int>(sign);
+    law.plant.gain_sign = parse_gain_sign(p);
     if (robust) {
-      law.plant.b_abs_max = p.number("b_abs_max", Range::positive());
-      if (p.has("b_abs_min")) {
-        law.plant.b_abs_min = p.number("b_abs_min", Range::positive());
-        if (!(law.plant.b_abs_min <= law.plant.b_abs_max))
-          p.fail("b_abs_min", "must be <= b_abs_max (" + std::to_string(law.plant.b_abs_max) + ")");
-      }
+      p.refuse_renamed("b_abs_max", "plant.gain_abs_max");
+      p.refuse_renamed("b_abs_min", "plant.gain_abs_min");
+      // gain_abs_min <= gain_abs_max, and CMRAC's need of gain_abs_min: the law's rules (check_law).
+      law.plant.gain_abs_max = p.number("gain_abs_max", Range::positive());
+      if (p.has("gain_abs_min")) law.plant.gain_abs_min = p.number("gain_abs_min", Range::positive());
     }
     p.finish();
   }
 
-  if (robust) {
-    // The robust form adapts per unit over these ranges (the seed form runs on raw units).
-    const YamlSection s = c.section("scaling");
-    law.scaling.output.min = s.number("output_min", Range::any());
-    law.scaling.output.max = s.number("output_max", Range::any());
-    if (!(law.scaling.output.max > law.scaling.output.min)) s.fail("output_max", "must be greater than output_min");
-    law.scaling.input.min = s.number("input_min", Range::any());
-    law.scaling.input.max = s.number("input_max", Range::any());
-    if (!(law.scaling.input.max > law.scaling.input.min)) s.fail("input_max", "must be greater than input_min");
-    if (!HasOffset && (law.scaling.output.min != 0.0 || law.scaling.input.min != 0.0))
-      s.fail(law.scaling.output.min != 0.0 ? "output_min" : "input_min",
-             "must be 0 without an offset parameter (offset: false): a shifted range adds a constant that "
-             "theta y + k r cannot match");
-    s.finish();
-  }
+  if (robust) law.scaling = parse_law_scaling(c);
   const bool theta0_given = c.has("theta0");
   if (theta0_given) law.theta0 = vector_n<HasOffset>(c, "theta0");
 
   if (robust) {
     if (c.has("seed")) c.fail("seed", "the seed: section applies to form: seed only");
     // sgn(k*) = sgn(b_m) sgn(b_p): the side of zero the bounds keep k on.
-    const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.b_sign);
+    const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.gain_sign);
     bool bounds_given = false;
     mods = c.section_if("robust");
     if (const auto& r = mods) {
       law.gamma = r->number_or("gamma", law.gamma, Range::positive());
-      law.law_period_ticks = static_cast<std::uint32_t>(r->integer_or("law_period_ticks", 1, 1, 100000));
-      if (const auto b = r->section_if("bounds")) {
-        bounds_given = true;
-        law.bounds.lower = vector_n<HasOffset>(*b, "lower");
-        law.bounds.upper = vector_n<HasOffset>(*b, "upper");
-        for (int i = 0; i < n; ++i)
-          if (!(law.bounds.lower(i) <= law.bounds.upper(i)))
-            b->fail("upper", "must be >= lower element by element (element " + std::to_string(i) + ")");
-        if (k_sign > 0.0 && !(law.bounds.lower(control::kGain) > 0.0))
-          b->fail("lower", "lower[1] (k) must be > 0: sgn(k*) = sgn(b_m) sgn(b_p) = +1 is known");
-        if (k_sign < 0.0 && !(law.bounds.upper(control::kGain) < 0.0))
-          b->fail("upper", "upper[1] (k) must be < 0: sgn(k*) = sgn(b_m) sgn(b_p) = -1 is known");
-        b->finish();
-      }
+      r->refuse_renamed("law_period_ticks", "robust.adaptation_period_ticks");
+      law.adaptation_period_ticks = static_cast<std::uint32_t>(r->integer_or("adaptation_period_ticks", 1, 1, 100000));
+      bounds_given = parse_bounds<n>(*r, law.bounds);
       law.leakage = parse_leakage<n>(*r);
       law.dead_zone = parse_dead_zone(*r);
-      const std::string sat =
-          r->choice_or("saturation", "freeze", {"freeze", "freeze_unless_sign_certain", "adapt"});
-      law.saturation = sat == "adapt"    ? control::SaturationHandling::adapt
-                       : sat == "freeze" ? control::SaturationHandling::freeze
-                                         : control::SaturationHandling::freeze_unless_sign_certain;
+      law.saturation = parse_saturation(*r, 1);
       // r->finish() is left to the caller: CMRAC reads its robust keys from the same section.
     }
     // Defaults that agree with each other: the law's default bounds keep k > 0,
@@ -130,14 +99,7 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
       law.bounds.lower(control::kGain) = -law.bounds.upper(control::kGain);
       law.bounds.upper(control::kGain) = -control::FirstOrderLawConfig<HasOffset>::default_bounds().lower(control::kGain);
     }
-    if (!theta0_given) {
-      law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
-    } else if (!law.bounds.contains(law.theta0)) {
-      c.fail("theta0", "must lie inside robust.bounds (lower " + list_text(law.bounds.lower) + ", upper " +
-                           list_text(law.bounds.upper) +
-                           (bounds_given ? std::string(")") : std::string("; robust.bounds is not given: these are its defaults)")) +
-                           ", got " + list_text(law.theta0));
-    }
+    if (!theta0_given) law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
   } else {
     if (c.has("robust")) c.fail("robust", "the robust: section applies to form: robust only");
     mods = c.section_if("seed");
@@ -155,32 +117,21 @@ void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOff
   os << "  order: 1\n  offset: " << (HasOffset ? "true" : "false") << "\n  form: " << control::to_string(c.form)
      << "\n";
   describe_reference_model(os, c.reference_model);
-  os << "  plant: {b_sign: " << c.plant.b_sign;
-  // b_abs_min is unset (NaN) for MRAC, which does not use it: never written as "nan".
-  if (robust && std::isfinite(c.plant.b_abs_min)) os << ", b_abs_min: " << c.plant.b_abs_min;
-  if (robust) os << ", b_abs_max: " << c.plant.b_abs_max;
+  os << "  plant: {gain_sign: " << c.plant.gain_sign;
+  // gain_abs_min is unset (NaN) for MRAC, which does not use it: never written as "nan".
+  if (robust && std::isfinite(c.plant.gain_abs_min)) os << ", gain_abs_min: " << c.plant.gain_abs_min;
+  if (robust) os << ", gain_abs_max: " << c.plant.gain_abs_max;
   os << "}\n";
-  if (robust)
-    os << "  scaling: {output_min: " << c.scaling.output.min << ", output_max: " << c.scaling.output.max
-       << ", input_min: " << c.scaling.input.min << ", input_max: " << c.scaling.input.max << "}\n";
+  if (robust) describe_scaling(os, c.scaling);
   os << "  theta0: ";
   os << yaml_list(c.theta0);
   os << "\n";
 }
 
-const char* to_string(control::SaturationHandling s) {
-  switch (s) {
-    case control::SaturationHandling::adapt: return "adapt";
-    case control::SaturationHandling::freeze: return "freeze";
-    case control::SaturationHandling::freeze_unless_sign_certain: return "freeze_unless_sign_certain";
-  }
-  return "?";
-}
-
 template <bool HasOffset>
 void describe_modifications(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
   if (c.form == control::AdaptationForm::robust) {
-    os << "  robust:\n    gamma: " << c.gamma << "\n    law_period_ticks: " << c.law_period_ticks
+    os << "  robust:\n    gamma: " << c.gamma << "\n    adaptation_period_ticks: " << c.adaptation_period_ticks
        << "\n    bounds: {lower: ";
     os << yaml_list(c.bounds.lower);
     os << ", upper: ";
@@ -248,15 +199,13 @@ control::CmracFirstOrderConfig<HasOffset> parse_cmrac_first_order(const YamlSect
   std::optional<YamlSection> mods;
   m.law = parse_law<HasOffset>(c, period_s, mods);
   const bool robust = m.law.form == control::AdaptationForm::robust;
-  // The robust CMRAC keeps |b^| in [b_abs_min, b_abs_max]: no default would be right for every plant.
-  if (robust && !std::isfinite(m.law.plant.b_abs_min))
-    c.section("plant").fail("b_abs_min", "is required for cmrac with form: robust (> 0, <= b_abs_max): the "
-                                         "identifier's b^ is kept at least this far from zero");
+  // The robust CMRAC keeps |b^| in [gain_abs_min, gain_abs_max]: no default would be right for every
+  // plant, so the law requires it (check_law); the default identifier theta0 below starts at it.
   m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
   // identifier.theta0 [-a_p, b_p (, c)] by default: zeros, but b_p at the nearest value
-  // the robust law admits (sgn(b_p) b_abs_min), so that the default meets its rule.
+  // the robust law admits (sgn(b_p) gain_abs_min), so that the default meets its rule.
   ident::Vector<Identifier::kParameters> theta0 = ident::Vector<Identifier::kParameters>::Zero();
-  if (robust) theta0(1) = static_cast<double>(m.law.plant.b_sign) * m.law.plant.b_abs_min;
+  if (robust) theta0(1) = static_cast<double>(m.law.plant.gain_sign) * m.law.plant.gain_abs_min;
   m.identifier = parse_identifier<Identifier>(c, theta0, robust);
   if (m.start_at_certainty_equivalence && !robust && !c.section("identifier").has("theta0"))
     c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "

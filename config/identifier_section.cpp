@@ -31,7 +31,8 @@ ident::Vector<N> vector_of(const YamlSection& s, const std::string& key) {
 template <class Identifier>
 ident::Matrix<Identifier::kParameters> structured_prior(const YamlSection& p,
                                                         const ident::Vector<Identifier::kParameters>& theta0) {
-  if constexpr (std::is_same_v<Identifier, SecondOrderIdentifier>) {
+  constexpr bool offset = std::is_same_v<Identifier, SecondOrderOffsetIdentifier>;
+  if constexpr (std::is_same_v<Identifier, SecondOrderIdentifier> || offset) {
     const YamlSection s = p.section("structured_prior");
     control::StructuredPriorSpec spec;
     spec.gain_sigma_rel = s.number_or("gain_sigma_rel", spec.gain_sigma_rel, Range::non_negative());
@@ -40,7 +41,7 @@ ident::Matrix<Identifier::kParameters> structured_prior(const YamlSection& p,
     spec.equation_noise_sigma = s.number("equation_noise_sigma", Range::positive());
     s.finish();
     try {
-      return control::structured_prior_covariance<false>(theta0, spec);
+      return control::structured_prior_covariance<offset>(theta0, spec);
     } catch (const std::invalid_argument& e) {
       s.fail("", std::string(e.what()) + " (around identifier.theta0)");
     }
@@ -201,8 +202,11 @@ template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOffsetIde
                                                                                         const ident::Vector<3>&, bool);
 template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&,
                                                                               const ident::Vector<4>&, bool);
+template SecondOrderOffsetIdentifier::Config parse_identifier<SecondOrderOffsetIdentifier>(
+    const YamlSection&, const ident::Vector<5>&, bool);
 template void describe_identifier<FirstOrderIdentifier>(std::ostream&, const FirstOrderIdentifier::Config&);
 template void describe_identifier<FirstOrderOffsetIdentifier>(std::ostream&, const FirstOrderOffsetIdentifier::Config&);
 template void describe_identifier<SecondOrderIdentifier>(std::ostream&, const SecondOrderIdentifier::Config&);
+template void describe_identifier<SecondOrderOffsetIdentifier>(std::ostream&, const SecondOrderOffsetIdentifier::Config&);
 
 }  // namespace cmracd::config

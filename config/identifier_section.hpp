@@ -31,7 +31,7 @@ class YamlSection;
 // second-order identifier (control/second_order/prior.hpp); elsewhere the key
 // is rejected with that reason. `default_theta0` is the initial estimate when
 // identifier.theta0 is not given: zeros, or what the caller derives so that
-// the default meets its own rules (the robust CMRAC-1 keeps |b^| >= b_abs_min).
+// the default meets its own rules (the robust CMRAC-1 keeps |b^| >= gain_abs_min).
 // change_detection_by_default: the robust forms detect plant changes unless
 // the profile says otherwise, the seed forms only if it says so (SL never:
 // it keeps no covariance).
@@ -47,6 +47,7 @@ void describe_identifier(std::ostream& os, const typename Identifier::Config& c)
 using FirstOrderIdentifier = control::PlantIdentifier<1, 1, false>;
 using FirstOrderOffsetIdentifier = control::PlantIdentifier<1, 1, true>;
 using SecondOrderIdentifier = control::PlantIdentifier<2, 2, false>;
+using SecondOrderOffsetIdentifier = control::PlantIdentifier<2, 2, true>;
 
 extern template FirstOrderIdentifier::Config parse_identifier<FirstOrderIdentifier>(const YamlSection&,
                                                                                    const ident::Vector<2>&, bool);
@@ -54,9 +55,12 @@ extern template FirstOrderOffsetIdentifier::Config parse_identifier<FirstOrderOf
                                                                                                const ident::Vector<3>&, bool);
 extern template SecondOrderIdentifier::Config parse_identifier<SecondOrderIdentifier>(const YamlSection&,
                                                                                      const ident::Vector<4>&, bool);
+extern template SecondOrderOffsetIdentifier::Config parse_identifier<SecondOrderOffsetIdentifier>(
+    const YamlSection&, const ident::Vector<5>&, bool);
 extern template void describe_identifier<FirstOrderIdentifier>(std::ostream&, const FirstOrderIdentifier::Config&);
 extern template void describe_identifier<FirstOrderOffsetIdentifier>(std::ostream&,
                                                                      const FirstOrderOffsetIdentifier::Config&);
 extern template void describe_identifier<SecondOrderIdentifier>(std::ostream&, const SecondOrderIdentifier::Config&);
+extern template void describe_identifier<SecondOrderOffsetIdentifier>(std::ostream&, const SecondOrderOffsetIdentifier::Config&);
 
 }  // namespace cmracd::config

@@ -13,12 +13,17 @@ namespace cmracd::config {
 
 class YamlSection;
 
-// `controller` is the whole controller section (type and order already read).
-control::MracSecondOrderConfig<false> parse_mrac_second_order(const YamlSection& controller, double period_s);
-control::CmracSecondOrderConfig<false> parse_cmrac_second_order(const YamlSection& controller, double period_s);
+// `controller` is the whole controller section (type and order already read);
+// HasOffset is `offset:` (the constant d in the law, the ARX constant c).
+template <bool HasOffset>
+control::MracSecondOrderConfig<HasOffset> parse_mrac_second_order(const YamlSection& controller, double period_s);
+template <bool HasOffset>
+control::CmracSecondOrderConfig<HasOffset> parse_cmrac_second_order(const YamlSection& controller, double period_s);
 
 // The key values, as lines of the resolved profile (indented under `controller:`).
 void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>& c);
+void describe_law(std::ostream& os, const control::MracSecondOrderConfig<true>& c);
 void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<false>& c);
+void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<true>& c);
 
 }  // namespace cmracd::config

@@ -91,6 +91,12 @@ void YamlSection::fail(const std::string& key, const std::string& rule) const {
   throw ConfigError(file_, key.empty() ? line() : key_line(key), key_path(key), rule);
 }
 
+void YamlSection::refuse_renamed(const std::string& old_key, const std::string& renamed_to) const {
+  if (has(old_key))
+    fail(old_key, "was renamed: write " + renamed_to + " (one vocabulary for both controller orders, "
+                  "docs/configuration_controller.md)");
+}
+
 YAML::Node YamlSection::child(const std::string& key) const {
   used_.insert(key);
   return node_[key];

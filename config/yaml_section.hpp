@@ -77,6 +77,11 @@ class YamlSection {
   // Throws for the first key in this mapping that no read above asked for.
   void finish() const;
 
+  // A key of an earlier vocabulary: refused, naming the key that replaced it
+  // (`renamed_to`, a path from this section), so that an old profile fails
+  // loudly instead of half-applying.
+  void refuse_renamed(const std::string& old_key, const std::string& renamed_to) const;
+
   // An error about this section's key (or the section itself when key is empty).
   [[noreturn]] void fail(const std::string& key, const std::string& rule) const;
 

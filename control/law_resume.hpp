@@ -93,19 +93,19 @@ typename CmracSecondOrder<O>::State resume_state(const CmracSecondOrder<O>& law,
 inline std::int64_t refill_ticks(const PiController&) { return 0; }
 template <bool O>
 std::int64_t refill_ticks(const MracFirstOrder<O>& law) {
-  return 2 * static_cast<std::int64_t>(law.config().law_period_ticks) + 4;
+  return 2 * static_cast<std::int64_t>(law.config().adaptation_period_ticks) + 4;
 }
 template <bool O>
 std::int64_t refill_ticks(const CmracFirstOrder<O>& law) {
-  return 2 * static_cast<std::int64_t>(law.config().law.law_period_ticks) + 4;
+  return 2 * static_cast<std::int64_t>(law.config().law.adaptation_period_ticks) + 4;
 }
 template <bool O>
 std::int64_t refill_ticks(const MracSecondOrder<O>& law) {
-  return 2 * static_cast<std::int64_t>(law.config().robust.adaptation_decimation) + 4;
+  return 2 * static_cast<std::int64_t>(law.config().robust.adaptation_period_ticks) + 4;
 }
 template <bool O>
 std::int64_t refill_ticks(const CmracSecondOrder<O>& law) {
-  return 2 * static_cast<std::int64_t>(law.config().robust.adaptation_decimation) + 4;
+  return 2 * static_cast<std::int64_t>(law.config().robust.adaptation_period_ticks) + 4;
 }
 
 }  // namespace cmracd::control

@@ -596,7 +596,7 @@ def op_set(rng, text, lines):
 def op_set_cross_field(rng, text, lines):
     """An override that breaks another key's rule (output.min above the file's max): blamed on the --set."""
     sets = [rng.choice(["output.min=1e9", "output.max=-1e9", "controller.scaling.output_max=-1",
-                        "controller.robust.bounds.lower=[100, 100, 100, 100]", "controller.plant.b_abs_max=1e-9",
+                        "controller.robust.bounds.lower=[100, 100, 100, 100]", "controller.plant.gain_abs_max=1e-9",
                         "loop.period_s=60", "loop.period_s=1e-5", "controller.form=seed", "hal.driver=null_driver",
                         "hal.driver=socketcan", "hal.driver=sim", "reference.program.kind=propeller",
                         "controller.type=pi", "controller.order=1", "controller.order=2", "log.decimation=1000000"])]

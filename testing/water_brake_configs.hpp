@@ -38,8 +38,8 @@ inline control::MracSecondOrderConfig<false> unit_mrac_robust() {
   c.robust.gamma = 0.5;
   c.robust.rho_min = 0.1;
   c.robust.rho_max = 2.0;
-  c.robust.box.lower << 0.01, -10, -10, -10;
-  c.robust.box.upper << 10, 10, 10, 10;
+  c.robust.bounds.lower << 0.01, -10, -10, -10;
+  c.robust.bounds.upper << 10, 10, 10, 10;
   c.rho0 = 1.0;
   c.gamma_rho = 0.5;
   return c;
@@ -84,8 +84,8 @@ inline control::MracSecondOrderConfig<false> water_brake_mrac_robust(int decimat
   c.robust.gamma = 0.4;
   c.robust.rho_min = 0.05;
   c.robust.rho_max = 4.0;
-  c.robust.box = water_brake_box();
-  c.robust.adaptation_decimation = decimation;
+  c.robust.bounds = water_brake_box();
+  c.robust.adaptation_period_ticks = decimation;
   c.rho0 = c.reference_model.k_m > 0 ? seed_water_brake_per_unit().b1 / c.reference_model.k_m : 1.0;
   c.gamma_rho = 0.4;
   return c;
@@ -122,8 +122,8 @@ inline control::CmracSecondOrderConfig<false> water_brake_cmrac_robust(
   c.robust.gamma = 0.4;
   c.robust.rho_min = 0.05;
   c.robust.rho_max = 4.0;
-  c.robust.box = water_brake_box();
-  c.robust.adaptation_decimation = decimation;
+  c.robust.bounds = water_brake_box();
+  c.robust.adaptation_period_ticks = decimation;
   c.gamma_indirect = 0.05;
   return c;
 }

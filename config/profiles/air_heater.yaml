@@ -47,7 +47,7 @@ reference:
 
 # Robust CMRAC-RLS of first order with an offset parameter (the ambient): the
 # tuned heater settings of tests/control/first_order/first_order_configs.hpp with
-# the multi-tick error model (law_period_ticks 10 = 2.5 s) against the sensor
+# the multi-tick error model (adaptation_period_ticks 10 = 2.5 s) against the sensor
 # noise (docs/control_first_order.md §6.3), RLS with directional forgetting 0.999,
 # and a 30 s reference model. 3600 s run (seed 1): RMS e_c 0.133 degC after the
 # warm-up (a 20 s model: 0.177; the PI below with its 15 s model: 1.34). CMRAC-RIV
@@ -64,7 +64,7 @@ controller:
   offset: true
   form: robust
   reference_model: {order: 1, time_constant_s: 30}    # the plant's own time constant (tests: 20 s)
-  plant: {b_sign: 1, b_abs_min: 0.01, b_abs_max: 0.2}   # degC/V per tick (true ~0.05)
+  plant: {gain_sign: 1, gain_abs_min: 0.01, gain_abs_max: 0.2}   # degC/V per tick (true ~0.05)
   scaling: {output_min: 20, output_max: 50, input_min: 0, input_max: 5}
   theta0: [0, 0.1, 0]                                   # cold start: 0.1 V per degC of reference
   identifier:
@@ -75,7 +75,7 @@ controller:
     p0: {diagonal: [1.0e6, 1.0e6, 1.0e6]}
   robust:
     gamma: 30                                           # half of the bound 2 / |b_p|max,pu = 60
-    law_period_ticks: 10
+    adaptation_period_ticks: 10
     bounds:
       lower: [-5, 0.001, -50]
       upper: [5, 5, 50]

@@ -64,7 +64,7 @@ controller:
   # The plant's own fast pole 0.70 and a dominant pole exp(-1 ms / 0.1 s); unity DC gain.
   reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}
   scaling: {output_min: 0, output_max: 5000, input_min: 0, input_max: 10}
-  k_p_sign: 1
+  plant: {gain_sign: 1}
   start_at_certainty_equivalence: true   # theta(0) = theta* of identifier.theta0
   identifier:
     kind: rls
@@ -100,7 +100,7 @@ controller:
     bounds:
       lower: [0.05, -2, -50, -50]
       upper: [20, 2, 50, 50]
-    adaptation_decimation: 20
+    adaptation_period_ticks: 20
   gamma_indirect: 0.05
 
 output:

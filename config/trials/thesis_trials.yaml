@@ -43,12 +43,12 @@ benches:
             offset: true
             form: robust
             reference_model: {order: 1, time_constant_s: 30}
-            plant: {b_sign: 1, b_abs_min: 0.01, b_abs_max: 0.2}
+            plant: {gain_sign: 1, gain_abs_min: 0.01, gain_abs_max: 0.2}
             scaling: {output_min: 20, output_max: 50, input_min: 0, input_max: 5}
             theta0: [0, 0.1, 0]
             robust:
               gamma: 30
-              law_period_ticks: 10
+              adaptation_period_ticks: 10
               bounds: {lower: [-5, 0.001, -50], upper: [5, 5, 50]}
         dead_zone: {controller.robust.dead_zone: {absolute: 0.001}}
       - id: cmrac_rls
@@ -173,7 +173,7 @@ benches:
             form: robust
             reference_model: {order: 2, poles: [0.70, 0.990049833749168], b_m0: 0}
             scaling: {output_min: 0, output_max: 5000, input_min: 0, input_max: 10}
-            k_p_sign: 1
+            plant: {gain_sign: 1}
             # theta* of the nominal per-unit model (what the CMRAC's certainty-equivalence start gives)
             theta0: [0.934580424, 0.809016907, 2.05545284, -2.80218104]
             rho0: 0.532333333      # k_p / k_m of the nominal model
@@ -183,7 +183,7 @@ benches:
               rho_min: 0.05
               rho_max: 4
               bounds: {lower: [0.05, -2, -50, -50], upper: [20, 2, 50, 50]}
-              adaptation_decimation: 20
+              adaptation_period_ticks: 20
         dead_zone: {controller.robust.dead_zone: {absolute: 0.001}}
       - id: cmrac_rls
         label: CMRAC-2 RLS (the profile's default)

@@ -13,6 +13,8 @@
 
 #include "ident/linear_algebra.hpp"
 
+#include "control/common/rule_violation.hpp"
+
 namespace cmracd::control {
 
 template <int N>
@@ -85,6 +87,35 @@ struct ParameterBox {
     if (!lower.allFinite() || !upper.allFinite() || !(lower.array() <= upper.array()).all())
       throw std::invalid_argument(std::string(what) + ": bounds need finite lower <= upper");
   }
+};
+
+// The projection box of a robust law (`robust.bounds`, both orders): finite,
+// lower <= upper, and the gain k (element `k`) strictly on the side of zero
+// that sgn(k*) = `k_sign` puts it, so that projection keeps it away from zero.
+template <int N>
+void check_bounds_rules(const ParameterBox<N>& b, int k, double k_sign, const std::string& who) {
+  if (!b.lower.allFinite() || !b.upper.allFinite() || !(b.lower.array() <= b.upper.array()).all())
+    throw RuleViolation("robust.bounds.upper", who + ": robust.bounds: bounds need finite lower <= upper");
+  if (k_sign > 0.0 && !(b.lower(k) > 0.0))
+    throw RuleViolation("robust.bounds.lower", who + ": robust.bounds.lower[k] must be > 0: sgn(k*) = +1 is known (from "
+                        "plant.gain_sign and the reference model's gain), got " + std::to_string(b.lower(k)));
+  if (k_sign < 0.0 && !(b.upper(k) < 0.0))
+    throw RuleViolation("robust.bounds.upper", who + ": robust.bounds.upper[k] must be < 0: sgn(k*) = -1 is known (from "
+                        "plant.gain_sign and the reference model's gain), got " + std::to_string(b.upper(k)));
+}
+
+// What a robust direct step (either order) does while the last command was limited
+// (ControlInput::actuator_limited_prev). Then u(t-1) = theta^T varpi + du with
+// du = u_applied - u_computed known, and eps = b_p (phi^T varpi + du): the
+// limiter's share b_p du winds the parameters up if adapted on.
+enum class SaturationHandling {
+  adapt,   // ignore the limit (shows the wind-up; not for use)
+  freeze,  // hold the direct step while limited (kFrozenSaturation)
+  // hold only while the sign of the unlimited error is unknown: if
+  // sgn(b_p) eps du < 0, then b_p phi^T varpi = eps - b_p du has the sign of
+  // eps and a larger magnitude, so the step is a shortened correct step (still
+  // a contraction). Lets the loop leave a limit that frozen parameters hold it in.
+  freeze_unless_sign_certain,
 };
 
 }  // namespace cmracd::control

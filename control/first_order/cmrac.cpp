@@ -38,8 +38,8 @@ template <bool HasOffset>
 CmracFirstOrder<HasOffset>::CmracFirstOrder(const Config& c)
     : config_(c), law_(c.law), identifier_(identifier_in_law_units(c, law_.units())) {
   const auto& units = law_.units();
-  b_min_law_ = units.gain(c.law.plant.b_abs_min);
-  b_max_law_ = units.gain(c.law.plant.b_abs_max);
+  b_min_law_ = units.gain(c.law.plant.gain_abs_min);
+  b_max_law_ = units.gain(c.law.plant.gain_abs_max);
   theta0_eng_ = c.law.theta0;
   if (c.start_at_certainty_equivalence) {
     const Params arx0 = units.arx_to_law(initial_estimate(c.identifier));
@@ -53,7 +53,7 @@ CmracFirstOrder<HasOffset>::CmracFirstOrder(const Config& c)
              num(c.pole_radius_max));
     // What is known of the plant, in law coordinates (the pole is the same in
     // every unit): a stable pole with a margin, b^ on its known side within
-    // [b_abs_min, b_abs_max]. Refused here if the limits contradict each other.
+    // [gain_abs_min, gain_abs_max]. Refused here if the limits contradict each other.
     ident::ArxAdmissibleSpec spec;
     spec.enabled = true;
     spec.pole_radius_max = c.pole_radius_max;
@@ -68,7 +68,7 @@ CmracFirstOrder<HasOffset>::CmracFirstOrder(const Config& c)
     const Params arx0 = units.arx_to_law(initial_estimate(c.identifier));
     if (!admissible_set_.contains(arx0, 1e-12 * (1.0 + arx0.cwiseAbs().maxCoeff())))
       reject("identifier theta0 must lie in the admissible set: |theta0[0]| (the pole -a_p) <= pole_radius_max = " +
-             num(c.pole_radius_max) + " and theta0[1] (b_p) on plant.b_sign's side within [b_abs_min, b_abs_max]");
+             num(c.pole_radius_max) + " and theta0[1] (b_p) on plant.gain_sign's side within [gain_abs_min, gain_abs_max]");
   }
 }
 
@@ -93,13 +93,15 @@ void CmracFirstOrder<HasOffset>::validate() const {
     reject("gamma_indirect must be in (0, 2): each closed-loop error shrinks by (1 - gamma_indirect) per tick, got " +
            num(c.gamma_indirect));
   const auto& p = c.law.plant;
-  if (!std::isfinite(p.b_abs_min) || !(p.b_abs_min > 0.0) || !(p.b_abs_min <= p.b_abs_max))
-    reject("law.plant.b_abs_min must be finite with 0 < b_abs_min <= b_abs_max: projection keeps b^ on its known side "
-           "away from zero, got " + num(p.b_abs_min));
-  const double b0_signed = static_cast<double>(p.b_sign) * b0;
-  if (!(b0_signed >= p.b_abs_min && b0_signed <= p.b_abs_max))
-    reject("identifier theta0[1] (initial b_p estimate) must have sign plant.b_sign and magnitude in [b_abs_min, "
-           "b_abs_max], got " + num(b0));
+  if (!std::isfinite(p.gain_abs_min) || !(p.gain_abs_min > 0.0) || !(p.gain_abs_min <= p.gain_abs_max))
+    throw RuleViolation("plant.gain_abs_min",
+                        "first-order CMRAC: plant.gain_abs_min is required with 0 < gain_abs_min <= gain_abs_max: "
+                        "projection keeps b^ on its known side away from zero, got " + num(p.gain_abs_min) +
+                        " (gain_abs_max " + num(p.gain_abs_max) + ")");
+  const double b0_signed = static_cast<double>(p.gain_sign) * b0;
+  if (!(b0_signed >= p.gain_abs_min && b0_signed <= p.gain_abs_max))
+    reject("identifier theta0[1] (initial b_p estimate) must have sign plant.gain_sign and magnitude in [gain_abs_min, "
+           "gain_abs_max], got " + num(b0));
   if (!theta0_eng_.allFinite() || !c.law.bounds.contains(theta0_eng_))
     reject("the certainty-equivalence start parameters must be finite and lie inside law.bounds");
 }

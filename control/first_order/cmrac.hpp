@@ -14,7 +14,7 @@
 //   the gradient normalized by b^2 (each e is linear in its parameter with
 //   slope b^), so each error shrinks by (1 - gamma_indirect) per tick:
 //   stable for 0 < gamma_indirect < 2. b^ is projected to its known side with
-//   b_abs_min <= |b^| <= b_abs_max (for RLS / RIV in the metric of P, so the
+//   gain_abs_min <= |b^| <= gain_abs_max (for RLS / RIV in the metric of P, so the
 //   other estimates follow as least squares would); the step is skipped
 //   (kIndirectSkipped) while b^ sits at a bound, the estimates are not finite,
 //   their certainty-equivalence parameters lie outside law.bounds (they

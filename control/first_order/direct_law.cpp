@@ -8,9 +8,18 @@ namespace cmracd::control {
 
 namespace {
 
-[[noreturn]] void reject(const std::string& what) { throw std::invalid_argument("first-order law: " + what); }
+const std::string kWho = "first-order law";
+
+[[noreturn]] void reject(const std::string& what) { throw std::invalid_argument(kWho + ": " + what); }
 
 std::string num(double v) { return std::to_string(v); }
+
+template <class Vector>
+std::string list(const Vector& v) {
+  std::string out = "[";
+  for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + num(v(i));
+  return out + "]";
+}
 
 }  // namespace
 
@@ -21,7 +30,7 @@ FirstOrderDirectLaw<HasOffset>::FirstOrderDirectLaw(const Config& c)
   leakage_law_ = config_.leakage;
   leakage_law_.prior = units_.parameters_to_law(config_.leakage.prior);
   model_offset_ = units_.model_offset(config_.reference_model);
-  pole_power_ = std::pow(-config_.reference_model.a_m, static_cast<double>(config_.law_period_ticks));
+  pole_power_ = std::pow(-config_.reference_model.a_m, static_cast<double>(config_.adaptation_period_ticks));
 }
 
 template <bool HasOffset>
@@ -33,9 +42,9 @@ void FirstOrderDirectLaw<HasOffset>::validate() const {
     reject(std::string("reference_model: ") + e.what());
   }
   if (!std::isfinite(c.gamma) || !(c.gamma > 0.0)) reject("gamma must be finite and > 0, got " + num(c.gamma));
-  if (c.plant.b_sign != 1 && c.plant.b_sign != -1)
-    reject("plant.b_sign must be +1 or -1 (the known sign of b_p, seed eq. 2.4), got " +
-           std::to_string(c.plant.b_sign));
+  if (c.plant.gain_sign != 1 && c.plant.gain_sign != -1)
+    reject("plant.gain_sign must be +1 or -1 (the known sign of b_p, seed eq. 2.4), got " +
+           std::to_string(c.plant.gain_sign));
   if (!c.theta0.allFinite()) reject("theta0 must be finite");
   try {
     c.dead_zone.validate();
@@ -49,40 +58,35 @@ void FirstOrderDirectLaw<HasOffset>::validate() const {
              "dead_zone.absolute on |e_c|");
     if (c.leakage.kind != LeakageKind::none)
       reject("leakage is a robust-form modification; the seed form (eq. 2.4-2.5) has none");
-    if (c.law_period_ticks != 1) reject("law_period_ticks must be 1 in the seed form (it adapts every tick)");
+    if (c.adaptation_period_ticks != 1) reject("adaptation_period_ticks must be 1 in the seed form (it adapts every tick)");
     return;
   }
-  if (c.law_period_ticks < 1) reject("law_period_ticks must be >= 1");
+  if (c.adaptation_period_ticks < 1) reject("adaptation_period_ticks must be >= 1");
 
-  try {
-    c.scaling.validate();
-  } catch (const std::invalid_argument& e) {
-    reject(std::string("scaling: ") + e.what());
-  }
-  if (!HasOffset && (c.scaling.output.min != 0.0 || c.scaling.input.min != 0.0))
-    reject("scaling.output.min and scaling.input.min must be 0 without an offset parameter: a shifted per-unit "
-           "range adds a constant to the plant that theta y + k r cannot match (use HasOffset)");
-  if (!std::isfinite(c.plant.b_abs_max) || !(c.plant.b_abs_max > 0.0))
-    reject("plant.b_abs_max must be set, finite and > 0: the robust law's stability condition needs a bound on "
-           "|b_p|, got " + num(c.plant.b_abs_max));
-  const double b_max_pu = units_.gain(c.plant.b_abs_max);
+  check_scaling_rules(c.scaling, HasOffset, kWho);
+  if (!std::isfinite(c.plant.gain_abs_max) || !(c.plant.gain_abs_max > 0.0))
+    throw RuleViolation("plant.gain_abs_max", kWho + ": plant.gain_abs_max must be set, finite and > 0: the robust "
+                        "law's stability condition needs a bound on |b_p|, got " + num(c.plant.gain_abs_max));
+  // Unset (NaN) for MRAC, which does not use it; CMRAC requires it (first_order/cmrac.cpp).
+  if (std::isfinite(c.plant.gain_abs_min) && !(c.plant.gain_abs_min > 0.0 && c.plant.gain_abs_min <= c.plant.gain_abs_max))
+    throw RuleViolation("plant.gain_abs_min", kWho + ": plant.gain_abs_min must be > 0 and <= gain_abs_max (" +
+                        num(c.plant.gain_abs_max) + "), got " + num(c.plant.gain_abs_min));
+  const double b_max_pu = units_.gain(c.plant.gain_abs_max);
   if (!(c.gamma * b_max_pu < 2.0))
-    reject("stability condition 0 < gamma * |b_p|max (per-unit) < 2 violated: gamma = " + num(c.gamma) +
-           ", |b_p|max per-unit = " + num(b_max_pu) + ", product = " + num(c.gamma * b_max_pu));
+    throw RuleViolation("robust.gamma", kWho + ": stability condition 0 < gamma * |b_p|max (per-unit) < 2 violated: "
+                        "gamma = " + num(c.gamma) + ", |b_p|max per-unit = " + num(b_max_pu) + ", product = " +
+                        num(c.gamma * b_max_pu));
+  // k* = b_m / b_p: its sign is known from b_m and plant.gain_sign.
+  const double k_sign = (c.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(c.plant.gain_sign);
+  check_bounds_rules(c.bounds, kGain, k_sign, kWho);
   try {
-    c.bounds.validate("bounds");
     c.leakage.validate();
   } catch (const std::invalid_argument& e) {
     reject(e.what());
   }
-  const double k_sign = (c.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(c.plant.b_sign);
-  if (k_sign > 0.0 && !(c.bounds.lower(kGain) > 0.0))
-    reject("bounds.lower[k] must be > 0: k* = b_m / b_p is positive for the known signs, and projection keeps k "
-           "on that side away from zero, got " + num(c.bounds.lower(kGain)));
-  if (k_sign < 0.0 && !(c.bounds.upper(kGain) < 0.0))
-    reject("bounds.upper[k] must be < 0: k* = b_m / b_p is negative for the known signs, and projection keeps k "
-           "on that side away from zero, got " + num(c.bounds.upper(kGain)));
-  if (!c.bounds.contains(c.theta0)) reject("theta0 must lie inside bounds");
+  if (!c.bounds.contains(c.theta0))
+    throw RuleViolation("theta0", kWho + ": theta0 must lie inside robust.bounds (lower " + list(c.bounds.lower) +
+                        ", upper " + list(c.bounds.upper) + "), got " + list(c.theta0));
 }
 
 template <bool HasOffset>
@@ -116,7 +120,7 @@ double FirstOrderDirectLaw<HasOffset>::adapt(State& s, const ControlInput& in, d
     s.z = p * s.z + s.varpi_prev;
     s.du = p * s.du + (units_.input(in.u_applied_prev) - units_.input(s.u_prev));
     s.limited_in_block = s.limited_in_block || in.actuator_limited_prev;
-    s.block_end = ++s.in_block >= config_.law_period_ticks;
+    s.block_end = ++s.in_block >= config_.adaptation_period_ticks;
     if (!s.block_end) return s.last_eps;
     const double e = units_.error(e_c);
     const double eps = e - pole_power_ * s.e_block;  // = b_p phi^T z + b_p du

@@ -17,7 +17,7 @@
 //   theta(t-1)^T varpi(t-1) the parameter error obeys
 //   phi(t) = (I - gamma |b_p| varpi varpi^T / m^2) phi(t-1): a contraction
 //   along varpi for every varpi exactly when 0 < gamma |b_p|_max < 2 (per-unit).
-// Multi-tick option (law_period_ticks = D > 1): with p = -a_m the model pole,
+// Multi-tick option (adaptation_period_ticks = D > 1): with p = -a_m the model pole,
 //   e(t) - p^D e(t-D) = b_p sum_j p^(D-1-j) (u - theta*^T varpi)(t-D+j)   (exact),
 // so with theta held over the block the same law runs once per block on
 // z = sum_j p^(D-1-j) varpi(t-D+j) in place of varpi(t-1). The error's signal
@@ -30,31 +30,10 @@
 #include "control/common/controller_io.hpp"
 #include "control/first_order/detail/units.hpp"
 #include "control/common/reference_model.hpp"
+#include "control/common/plant_knowledge.hpp"
 #include "control/common/robust_modifications.hpp"
 
 namespace cmracd::control {
-
-// What the robust direct step does while the last command was limited
-// (ControlInput::actuator_limited_prev). Then u(t-1) = theta^T varpi + du with
-// du = u_applied - u_computed known, and eps = b_p (phi^T varpi + du): the
-// limiter's share b_p du winds the parameters up if adapted on.
-enum class SaturationHandling {
-  adapt,   // ignore the limit (shows the wind-up; not for use)
-  freeze,  // hold the direct step while limited (kFrozenSaturation)
-  // hold only while the sign of the unlimited error is unknown: if
-  // sgn(b_p) eps du < 0, then b_p phi^T varpi = eps - b_p du has the sign of
-  // eps and a larger magnitude, so the step is a shortened correct step (still
-  // a contraction). Lets the loop leave a limit that frozen parameters hold it in.
-  freeze_unless_sign_certain,
-};
-
-// What is known of the plant b_p / (z + a_p) before adaptation (seed §2.1.3:
-// sgn(b_p)), in engineering units (output units per input unit per tick).
-struct FirstOrderPlantKnowledge {
-  int b_sign = 1;                                               // sgn(b_p): +1 or -1
-  double b_abs_min = std::numeric_limits<double>::quiet_NaN();  // CMRAC robust: |b^| kept >= this
-  double b_abs_max = std::numeric_limits<double>::quiet_NaN();  // robust: stability bound on |b_p|
-};
 
 template <bool HasOffset>
 struct FirstOrderLawConfig {
@@ -63,7 +42,7 @@ struct FirstOrderLawConfig {
 
   AdaptationForm form = AdaptationForm::robust;
   FirstOrderReferenceModel reference_model{};
-  FirstOrderPlantKnowledge plant{};
+  PlantKnowledge plant{};
   double gamma = 0.5;  // seed: raw gain of (2.4); robust: normalized, 0 < gamma |b_p|max,pu < 2
   // robust only: per-unit ranges. Without an offset parameter both must start at 0.
   SignalScaling scaling{};
@@ -76,7 +55,7 @@ struct FirstOrderLawConfig {
   DeadZone dead_zone{};   // seed: absolute only (Delta of 2.52, on |e_c|); robust: on eps
   SaturationHandling saturation = SaturationHandling::freeze;  // robust only
   // robust only: the direct step runs once per this many ticks (see above).
-  std::uint32_t law_period_ticks = 1;
+  std::uint32_t adaptation_period_ticks = 1;
 
   static ParameterBox<kN> default_bounds() {
     ParameterBox<kN> b;
@@ -122,7 +101,7 @@ class FirstOrderDirectLaw {
   const Config& config() const { return config_; }
   const Units& units() const { return units_; }
   bool robust() const { return config_.form == AdaptationForm::robust; }
-  double sign() const { return static_cast<double>(config_.plant.b_sign); }
+  double sign() const { return static_cast<double>(config_.plant.gain_sign); }
   // c_m of the reference model in law coordinates (0 in the seed form).
   double model_offset() const { return model_offset_; }
 

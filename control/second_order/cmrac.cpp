@@ -12,7 +12,7 @@ const std::string kWho = "CMRAC-2 config";
 
 template <bool HasOffset>
 const CmracSecondOrderConfig<HasOffset>& validated(const CmracSecondOrderConfig<HasOffset>& c) {
-  validate_common(kWho, c.form, c.reference_model, c.k_p_sign, c.scaling, c.theta0);
+  validate_common(kWho, c.form, c.reference_model, c.plant.gain_sign, c.scaling, c.theta0);
   if (c.identifier.nk != 1)
     throw std::invalid_argument(kWho + ": identifier.nk must be 1: the plant of eq. 2.27 has one tick of delay, got " +
                                 std::to_string(c.identifier.nk));
@@ -20,7 +20,7 @@ const CmracSecondOrderConfig<HasOffset>& validated(const CmracSecondOrderConfig<
     validate(c.seed, kWho);
     return c;
   }
-  validate(c.robust, rho_sign(c.reference_model, c.k_p_sign), kWho);
+  validate(c.robust, rho_sign(c.reference_model, c.plant.gain_sign), kWho);
   if (!(c.gamma_indirect > 0.0 && c.gamma_indirect < 2.0))
     throw std::invalid_argument(kWho + ": gamma_indirect must be in (0, 2) (descent of 1/2 |e_cl|^2), got " +
                                 std::to_string(c.gamma_indirect));
@@ -46,10 +46,10 @@ PlantIdentifier<2, 2, HasOffset> make_identifier(const typename PlantIdentifier<
 template <bool HasOffset>
 CmracSecondOrder<HasOffset>::CmracSecondOrder(const Config& config)
     : config_(validated(config)),
-      units_(config.form, config.scaling),
+      units_(PerUnit::for_form(config.form, config.scaling)),
       signals_(config.reference_model),
       identifier_(make_identifier<HasOffset>(config.identifier)),
-      rho_sign_(rho_sign(config.reference_model, config.k_p_sign)),
+      rho_sign_(rho_sign(config.reference_model, config.plant.gain_sign)),
       theta_init_(config.theta0) {
   if (config_.start_at_certainty_equivalence) {
     const auto x0 = identifier_.theta(identifier_.initial_state());
@@ -59,9 +59,9 @@ CmracSecondOrder<HasOffset>::CmracSecondOrder(const Config& config)
                                   "gives a non-finite theta* (k^_p = 0?)");
   }
   if (config_.form == AdaptationForm::robust) admissible_set_ = build_admissible_set();
-  if (config_.form == AdaptationForm::robust && !config_.robust.box.contains(theta_init_))
+  if (config_.form == AdaptationForm::robust && !config_.robust.bounds.contains(theta_init_))
     throw std::invalid_argument(kWho + ": the initial theta (theta0 or the certainty-equivalence theta) must lie " +
-                                "inside robust.box");
+                                "inside robust.bounds");
   // Leakage towards the start (the default): the initial theta is what the profile vouches for.
   if (config_.robust.leakage_towards_start) config_.robust.leakage.prior = theta_init_;
 }
@@ -81,12 +81,12 @@ ident::AdmissibleSet<CmracSecondOrder<HasOffset>::kParameters> CmracSecondOrder<
   ident::ArxAdmissibleSpec spec;
   spec.enabled = true;
   spec.pole_radius_max = config_.pole_radius_max;
-  spec.gain_sign = config_.k_p_sign > 0 ? 1 : -1;
+  spec.gain_sign = config_.plant.gain_sign > 0 ? 1 : -1;
   spec.gain_abs_min = km * rc.rho_min;
   spec.gain_abs_max = km * rc.rho_max;
   ident::AdmissibleSet<kParameters> set = ident::arx_admissible_set<2, 2, HasOffset>(spec);
   typename ident::AdmissibleSet<kParameters>::Row g = ident::AdmissibleSet<kParameters>::Row::Zero();
-  const double sc = config_.b_p0_max * config_.k_p_sign;
+  const double sc = config_.b_p0_max * config_.plant.gain_sign;
   g(3) = 1.0;
   g(2) = -sc;
   set.add(g, 0.0);
@@ -102,7 +102,7 @@ typename CmracSecondOrder<HasOffset>::State CmracSecondOrder<HasOffset>::initial
                                                                                          double) const {
   State s;
   s.theta = theta_init_;
-  const double y = units_.y_in(y0), u = units_.u_in(u0);
+  const double y = units_.output(y0), u = units_.input(u0);
   s.signals = signals_.steady_state(y, u);  // y_m(0) = y0: bumpless (docs section 4)
   s.identifier = identifier_.initial_state(y, u);
   // Instrument history in equilibrium too: external instruments are (y_m, r), with
@@ -160,7 +160,7 @@ double CmracSecondOrder<HasOffset>::step_seed(State& s, const ControlInput& in) 
     if (!usable) flags |= kIndirectSkipped;  // k^_p = 0: b^_p0 undefined, the e_cl terms are dropped
     s.telemetry.indirect = usable ? IndirectStep::taken : IndirectStep::skipped_nonfinite;
     const Theta theta_before = s.theta;
-    flags |= seed_cmrac_step(config_.seed, config_.k_p_sign, m.k_m, e_c, zeta, usable ? s.e_cl : Theta::Zero().eval(),
+    flags |= seed_cmrac_step(config_.seed, config_.plant.gain_sign, m.k_m, e_c, zeta, usable ? s.e_cl : Theta::Zero().eval(),
                              s.theta);
     ++s.updates;
     if (config_.seed.gamma_couple > 0.0 && usable) {
@@ -179,23 +179,23 @@ double CmracSecondOrder<HasOffset>::step_seed(State& s, const ControlInput& in) 
 template <bool HasOffset>
 double CmracSecondOrder<HasOffset>::step_robust(State& s, const ControlInput& in) const {
   const auto& rc = config_.robust;
-  const double y = units_.y_in(in.y), r = units_.y_in(in.r), u_prev = units_.u_in(in.u_applied_prev);
+  const double y = units_.output(in.y), r = units_.output(in.r), u_prev = units_.input(in.u_applied_prev);
   identifier_.push(s.identifier, s.signals.y_prev, u_prev, Signals::y_m(s.signals), s.signals.varpi_prev(0));
   signals_.advance(s.signals, u_prev);
   const Theta varpi = signals_.varpi(s.signals, r, y);
   const double ym = Signals::y_m(s.signals);
   std::uint32_t flags = 0;
   if (!in.adaptation_enabled) flags |= kFrozenExternal;
-  if (in.actuator_limited_prev && rc.freeze_on_saturation) flags |= kFrozenSaturation;
+  if (in.actuator_limited_prev && rc.saturation == SaturationHandling::freeze) flags |= kFrozenSaturation;
   s.regression.add(identifier_.phi(s.identifier), identifier_.instrument(s.identifier), y);
   s.block.add(y - ym, signals_.zeta(s.signals), Signals::u_f(s.signals), in.actuator_limited_prev,
               !in.adaptation_enabled);
   s.telemetry.indirect = IndirectStep::not_due;
-  if (s.block.count >= rc.adaptation_decimation) flags |= robust_update(s);
+  if (s.block.count >= rc.adaptation_period_ticks) flags |= robust_update(s);
   const double u = s.theta.dot(varpi);
   Signals::store(s.signals, varpi, y);
   finish(s, u, y, ym, s.e_i, s.eps, flags);
-  return units_.u_out(u);
+  return units_.input_to_engineering(u);
 }
 
 // Once per block: identifier on the averaged regression, then direct + indirect steps.
@@ -203,7 +203,7 @@ double CmracSecondOrder<HasOffset>::step_robust(State& s, const ControlInput& in
 //   identifier        always: it is told the applied u, so saturation and an operator
 //                     freeze do not make its data wrong (issue 10: a wrong model must
 //                     not be frozen in exactly when the loop is in trouble);
-//   direct step       not while limited (freeze_on_saturation: the limiter's share of
+//   direct step       not while limited (robust.saturation: freeze; the limiter's share of
 //                     eps would wind theta up), in the dead zone, frozen or with lost excitation;
 //   indirect step     whenever indirect_gate() allows it, also while limited and in the
 //                     dead zone; not while frozen or with lost excitation.
@@ -242,7 +242,7 @@ std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
     flags |= held ? kFrozenExternal : kFrozenExcitation;
     return flags;  // telemetry.indirect stays not_due
   }
-  if (limited && rc.freeze_on_saturation) {
+  if (limited && rc.saturation == SaturationHandling::freeze) {
     flags |= kFrozenSaturation;
   } else {
     flags |= direct_step(rc, rho_sign_, a, z, s.theta);
@@ -256,7 +256,7 @@ std::uint32_t CmracSecondOrder<HasOffset>::robust_update(State& s) const {
   } else {
     flags |= kIndirectSkipped;
   }
-  if (rc.box.project(s.theta)) flags |= kProjected;
+  if (rc.bounds.project(s.theta)) flags |= kProjected;
   ++s.updates;
   return flags;
 }
@@ -277,7 +277,7 @@ IndirectStep CmracSecondOrder<HasOffset>::indirect_gate(const State& s, const id
   if (!ce.allFinite()) return IndirectStep::skipped_nonfinite;
   if (!identifier_.trusted(s.identifier)) return IndirectStep::skipped_untrusted;
   if (at_bound) return IndirectStep::skipped_at_bound;
-  if (!config_.robust.box.contains(ce)) return IndirectStep::skipped_outside;
+  if (!config_.robust.bounds.contains(ce)) return IndirectStep::skipped_outside;
   return IndirectStep::taken;
 }
 
@@ -298,12 +298,12 @@ bool CmracSecondOrder<HasOffset>::project_estimate(State& s) const {
   const double km = std::fabs(config_.reference_model.k_m);
   const double lo = km * rc.rho_min, hi = km * rc.rho_max;
   bool moved = r.projected;
-  const double mag = config_.k_p_sign * x(2);
+  const double mag = config_.plant.gain_sign * x(2);
   if (!(mag >= lo)) {
-    x(2) = config_.k_p_sign * lo;
+    x(2) = config_.plant.gain_sign * lo;
     moved = true;
   } else if (mag > hi) {
-    x(2) = config_.k_p_sign * hi;
+    x(2) = config_.plant.gain_sign * hi;
     moved = true;
   }
   const double bound = config_.b_p0_max * std::fabs(x(2));
@@ -318,10 +318,10 @@ template <bool HasOffset>
 void CmracSecondOrder<HasOffset>::finish(State& s, double u_work, double y_work, double ym_work, double e_i,
                                          double eps, std::uint32_t flags) const {
   ControlTelemetry& t = s.telemetry;
-  t.u = units_.u_out(u_work);
-  t.ym = units_.y_out(ym_work);
-  t.e_c = units_.dy_out(y_work - ym_work);
-  t.e_i = units_.dy_out(e_i);
+  t.u = units_.input_to_engineering(u_work);
+  t.ym = units_.output_to_engineering(ym_work);
+  t.e_c = units_.error_to_engineering(y_work - ym_work);
+  t.e_i = units_.error_to_engineering(e_i);
   t.adaptation_error = eps;
   copy_to(t.theta, t.n_theta, s.theta);
   copy_to(t.estimates, t.n_estimates, identifier_.theta(s.identifier));

@@ -13,7 +13,7 @@
 //           towards the start by default), dead zone, freezing of the direct step while
 //           limited, of both steps while disabled or with lost excitation; the identifier
 //           always runs on the applied u. Identifier and laws run once
-//           every adaptation_decimation ticks on block averages of the exact 1-ms regressions
+//           every adaptation_period_ticks ticks on block averages of the exact 1-ms regressions
 //           (y = phi^T x and e = rho (u_f - theta*^T zeta) are linear, so they hold for averages).
 // The tick allocates nothing and reads no clock.
 #include <cstdint>
@@ -41,7 +41,7 @@ struct CmracSecondOrderConfig {
 
   AdaptationForm form = AdaptationForm::robust;
   SecondOrderReferenceModel reference_model{};
-  double k_p_sign = 1.0;
+  PlantKnowledge plant{};  // gain_sign: the known sign of k_p
   SignalScaling scaling{};  // robust form only
   // Kind, forgetting, instruments; its theta0 / p0 are the warm start of the
   // estimates and their covariance, in form units (per unit for robust).
@@ -133,7 +133,7 @@ class CmracSecondOrder {
               std::uint32_t flags) const;
 
   Config config_;
-  WorkUnits units_;
+  PerUnit units_;
   Signals signals_;
   Identifier identifier_;
   double rho_sign_;

@@ -6,7 +6,7 @@
 //   robust: per-unit signals; the time-aligned normalized augmented-error law
 //           (robust_law.hpp) with rho^ = k_p/k_m adapted, projection,
 //           leakage, dead zone, freezing while the actuator was limited or
-//           adaptation is disabled; once every adaptation_decimation ticks on
+//           adaptation is disabled; once every adaptation_period_ticks ticks on
 //           block averages.
 // One call per tick (controller_io.hpp); the state is a plain struct. The tick
 // allocates nothing and reads no clock.
@@ -32,7 +32,7 @@ struct MracSecondOrderConfig {
 
   AdaptationForm form = AdaptationForm::robust;
   SecondOrderReferenceModel reference_model{};  // W_m of eq. 2.8; Lambda = -b_m0, h = 1
-  double k_p_sign = 1.0;                        // the known sign of k_p
+  PlantKnowledge plant{};                       // gain_sign: the known sign of k_p
   SignalScaling scaling{};                      // robust form only (the seed form runs on raw units)
   Theta theta0 = Theta::Unit(kThetaK);          // warm start [k, theta1, theta2, theta0 (, d)], form units (u = r)
   SeedLawConfig seed{};
@@ -84,7 +84,7 @@ class MracSecondOrder {
   void finish(State& s, double u_work, double y_work, double ym_work, double eps, std::uint32_t flags) const;
 
   Config config_;
-  WorkUnits units_;
+  PerUnit units_;
   Signals signals_;
   double rho_sign_;
 };

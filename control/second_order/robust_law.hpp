@@ -12,7 +12,7 @@
 // negative for every signal exactly when gamma |rho|_max < 2 and gamma_rho < 2: the
 // stability condition checked at configure time (|rho|_max = rho_max).
 //
-// Multi-rate (adaptation_decimation M): the error model is linear and static in
+// Multi-rate (adaptation_period_ticks M): the error model is linear and static in
 // (e, u_f, zeta), so it holds for their averages over a block of M ticks as well;
 // the law runs once per block on the averages. Averaging divides the variance of
 // white measurement noise by M while the (slow) signals pass: at 1 ms this is
@@ -57,18 +57,19 @@ struct RobustLawConfig {
   double gamma = 0.1;     // direct gain per adaptation update
   double rho_min = 0.05;  // bounds on |rho| = |k_p / k_m| (per unit): projection and the stability check
   double rho_max = 10.0;
-  ParameterBox<N> box = default_second_order_box<N>();  // k's bound must exclude zero on sgn(k*)'s side
+  ParameterBox<N> bounds = default_second_order_box<N>();  // k's bound must exclude zero on sgn(k*)'s side
   // sigma- or e-modification (normalized: |eps|/m) towards leakage.prior, per update.
   Leakage<N> leakage = default_second_order_leakage<N>();
   // true: the controller replaces leakage.prior by its initial theta (theta0 or the
   // certainty-equivalence theta), the value the profile vouches for.
   bool leakage_towards_start = true;
   DeadZone dead_zone{};   // on |eps| (absolute) or |eps| / m (normalized)
-  bool freeze_on_saturation = true;
-  int adaptation_decimation = 1;  // M: adapt once every M ticks on block averages
+  // freeze or adapt (freeze_unless_sign_certain is derived for the first order only).
+  SaturationHandling saturation = SaturationHandling::freeze;
+  int adaptation_period_ticks = 1;  // M: adapt once every M ticks on block averages
 };
 
-inline constexpr int kMaxAdaptationDecimation = 100000;
+inline constexpr int kMaxAdaptationPeriodTicks = 100000;
 
 // k_sign = sgn(k*) = sgn(k_m) sgn(k_p): the side of zero the box must keep k on.
 template <int N>
@@ -76,15 +77,13 @@ void validate(const RobustLawConfig<N>& c, double k_sign, const std::string& who
   if (!(c.gamma > 0.0) || !std::isfinite(c.gamma))
     throw std::invalid_argument(who + ": robust.gamma must be finite and > 0, got " + std::to_string(c.gamma));
   if (!(c.rho_min > 0.0 && c.rho_min <= c.rho_max) || !std::isfinite(c.rho_max))
-    throw std::invalid_argument(who + ": robust.rho_min, rho_max need 0 < rho_min <= rho_max < inf");
+    throw RuleViolation("robust.rho_min", who + ": robust.rho_min, rho_max need 0 < rho_min <= rho_max < inf, got " +
+                                              std::to_string(c.rho_min) + ", " + std::to_string(c.rho_max));
   if (!(c.gamma * c.rho_max < 2.0))
-    throw std::invalid_argument(who + ": robust.gamma * robust.rho_max must be < 2 (stability of the normalized " +
-                                "augmented-error law), got " + std::to_string(c.gamma * c.rho_max));
-  c.box.validate((who + ": robust.box").c_str());
-  if (k_sign > 0.0 && !(c.box.lower(kThetaK) > 0.0))
-    throw std::invalid_argument(who + ": robust.box.lower[k] must be > 0: sgn(k*) = sgn(k_m / k_p) = +1 is known");
-  if (k_sign < 0.0 && !(c.box.upper(kThetaK) < 0.0))
-    throw std::invalid_argument(who + ": robust.box.upper[k] must be < 0: sgn(k*) = sgn(k_m / k_p) = -1 is known");
+    throw RuleViolation("robust.gamma", who + ": robust.gamma * robust.rho_max must be < 2 (stability of the "
+                                        "normalized augmented-error law), got " + std::to_string(c.gamma) + " * " +
+                                        std::to_string(c.rho_max) + " = " + std::to_string(c.gamma * c.rho_max));
+  check_bounds_rules(c.bounds, kThetaK, k_sign, who);
   try {
     c.leakage.validate();
   } catch (const std::invalid_argument& e) {
@@ -95,10 +94,14 @@ void validate(const RobustLawConfig<N>& c, double k_sign, const std::string& who
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(who + ": robust.dead_zone: " + e.what());
   }
-  if (c.adaptation_decimation < 1 || c.adaptation_decimation > kMaxAdaptationDecimation)
-    throw std::invalid_argument(who + ": robust.adaptation_decimation must be in [1, " +
-                                std::to_string(kMaxAdaptationDecimation) + "], got " +
-                                std::to_string(c.adaptation_decimation));
+  if (c.saturation == SaturationHandling::freeze_unless_sign_certain)
+    throw std::invalid_argument(who + ": robust.saturation: freeze_unless_sign_certain is derived for the first " +
+                                "order only (the augmented error's sign argument does not carry over); use " +
+                                "freeze or adapt");
+  if (c.adaptation_period_ticks < 1 || c.adaptation_period_ticks > kMaxAdaptationPeriodTicks)
+    throw std::invalid_argument(who + ": robust.adaptation_period_ticks must be in [1, " +
+                                std::to_string(kMaxAdaptationPeriodTicks) + "], got " +
+                                std::to_string(c.adaptation_period_ticks));
 }
 
 // Sums over the current block of ticks of what the direct law needs.

@@ -56,7 +56,7 @@ const std::string kCmrac = R"(controller:
     bounds:
       lower: [0.05, -2, -50, -50]
       upper: [20, 2, 50, 50]
-    adaptation_decimation: 20
+    adaptation_period_ticks: 20
 )";
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -111,7 +111,7 @@ TEST(ControllerSection, WaterBrakeProfileIsTheTunedCmrac) {
   EXPECT_NEAR(c->reference_model.a_m2, want.reference_model.a_m2, 1e-12);
   EXPECT_NEAR(c->reference_model.k_m, want.reference_model.k_m, 1e-12);
   EXPECT_DOUBLE_EQ(c->reference_model.b_m0, 0.0);
-  EXPECT_DOUBLE_EQ(c->k_p_sign, 1.0);
+  EXPECT_EQ(c->plant.gain_sign, 1);
   EXPECT_DOUBLE_EQ(c->scaling.output.max, want.scaling.output.max);
   EXPECT_DOUBLE_EQ(c->scaling.input.max, want.scaling.input.max);
   EXPECT_EQ(c->identifier.kind, control::IdentifierKind::rls);
@@ -123,9 +123,9 @@ TEST(ControllerSection, WaterBrakeProfileIsTheTunedCmrac) {
   EXPECT_DOUBLE_EQ(c->robust.gamma, 0.4);
   EXPECT_DOUBLE_EQ(c->robust.rho_min, 0.05);
   EXPECT_DOUBLE_EQ(c->robust.rho_max, 4.0);
-  EXPECT_EQ(c->robust.box.lower, want.robust.box.lower);
-  EXPECT_EQ(c->robust.box.upper, want.robust.box.upper);
-  EXPECT_EQ(c->robust.adaptation_decimation, 20);
+  EXPECT_EQ(c->robust.bounds.lower, want.robust.bounds.lower);
+  EXPECT_EQ(c->robust.bounds.upper, want.robust.bounds.upper);
+  EXPECT_EQ(c->robust.adaptation_period_ticks, 20);
   // Leakage is not in the profile: the law's default, e-modification towards the start.
   EXPECT_EQ(c->robust.leakage.kind, want.robust.leakage.kind);
   EXPECT_EQ(c->robust.leakage.kind, control::LeakageKind::e_modification);
@@ -185,12 +185,12 @@ const std::string kMrac1 = R"(controller:
   offset: true
   form: robust
   reference_model: {order: 1, time_constant_s: 20}
-  plant: {b_sign: 1, b_abs_max: 0.2}
+  plant: {gain_sign: 1, gain_abs_max: 0.2}
   scaling: {output_min: 20, output_max: 50, input_min: 0, input_max: 5}
   theta0: [0, 0.1, 0]
   robust:
     gamma: 30
-    law_period_ticks: 10
+    adaptation_period_ticks: 10
     bounds:
       lower: [-5, 0.001, -50]
       upper: [5, 5, 50]
@@ -206,20 +206,20 @@ TEST(ControllerSection, HeaterProfileIsTheFirstOrderCmrac) {
   // §6.3 (D = 10), RLS with directional forgetting 0.999, and a model of the plant's own 30 s.
   auto want = test::heater_cmrac<true>(control::IdentifierKind::rls);
   want.law.reference_model = control::FirstOrderReferenceModel::from_time_constant(30.0, p.period_s);
-  want.law.law_period_ticks = 10;
+  want.law.adaptation_period_ticks = 10;
   EXPECT_EQ(c->law.form, control::AdaptationForm::robust);
   EXPECT_NEAR(c->law.reference_model.a_m, want.law.reference_model.a_m, 1e-12);
   EXPECT_NEAR(c->law.reference_model.b_m, want.law.reference_model.b_m, 1e-12);
-  EXPECT_EQ(c->law.plant.b_sign, 1);
-  EXPECT_DOUBLE_EQ(c->law.plant.b_abs_min, want.law.plant.b_abs_min);
-  EXPECT_DOUBLE_EQ(c->law.plant.b_abs_max, want.law.plant.b_abs_max);
+  EXPECT_EQ(c->law.plant.gain_sign, 1);
+  EXPECT_DOUBLE_EQ(c->law.plant.gain_abs_min, want.law.plant.gain_abs_min);
+  EXPECT_DOUBLE_EQ(c->law.plant.gain_abs_max, want.law.plant.gain_abs_max);
   EXPECT_DOUBLE_EQ(c->law.scaling.output.min, 20.0);
   EXPECT_DOUBLE_EQ(c->law.scaling.output.max, 50.0);
   EXPECT_DOUBLE_EQ(c->law.scaling.input.min, 0.0);
   EXPECT_DOUBLE_EQ(c->law.scaling.input.max, 5.0);
   EXPECT_EQ(c->law.theta0, want.law.theta0);
   EXPECT_DOUBLE_EQ(c->law.gamma, want.law.gamma);
-  EXPECT_EQ(c->law.law_period_ticks, 10u);
+  EXPECT_EQ(c->law.adaptation_period_ticks, 10u);
   EXPECT_EQ(c->law.bounds.lower, want.law.bounds.lower);
   EXPECT_EQ(c->law.bounds.upper, want.law.bounds.upper);
   EXPECT_EQ(c->law.leakage.kind, control::LeakageKind::none);
@@ -252,20 +252,25 @@ TEST(ControllerSection, FirstOrderMracParsesWithAndWithoutOffset) {
 
 TEST(ControllerSection, FirstOrderErrorsNameFileLineKeyAndRule) {
   // Read-time ranges, at the key's own line.
-  expect_error(replaced(kMrac1, "law_period_ticks: 10", "law_period_ticks: 0"),
-               {"controller.robust.law_period_ticks", "", "law_period_ticks: 0"});
-  expect_error(replaced(kMrac1, "b_abs_max: 0.2", "b_abs_max: -0.2"),
-               {"controller.plant.b_abs_max", "", "  plant:"});
+  expect_error(replaced(kMrac1, "adaptation_period_ticks: 10", "adaptation_period_ticks: 0"),
+               {"controller.robust.adaptation_period_ticks", "", "adaptation_period_ticks: 0"});
+  expect_error(replaced(kMrac1, "gain_abs_max: 0.2", "gain_abs_max: -0.2"),
+               {"controller.plant.gain_abs_max", "", "  plant:"});
   // The vector length follows offset:.
   expect_error(replaced(kMrac1, "theta0: [0, 0.1, 0]", "theta0: [0, 0.1]"), {"controller.theta0", "", "theta0:"});
-  // Without an offset the ranges must start at 0.
-  expect_error(replaced(replaced(kMrac1, "offset: true", "offset: false"), "  theta0: [0, 0.1, 0]\n", ""),
-               {"controller.scaling.output_min", "without an offset parameter", "  scaling:"});
+  // Without an offset the ranges must start at 0 (the law's rule, at the key).
+  std::string no_offset = replaced(replaced(kMrac1, "offset: true", "offset: false"), "  theta0: [0, 0.1, 0]\n", "");
+  no_offset = replaced(replaced(no_offset, "lower: [-5, 0.001, -50]", "lower: [-5, 0.001]"), "upper: [5, 5, 50]", "upper: [5, 5]");
+  expect_error(no_offset, {"controller.scaling.output_min", "without an offset parameter", "  scaling:"});
   // k's known sign.
   expect_error(replaced(kMrac1, "[-5, 0.001, -50]", "[-5, -1, -50]"),
                {"controller.robust.bounds.lower", "must be > 0", "lower: [-5, -1, -50]"});
-  // A rule only the law knows (stability: gamma |b_p|max,pu = 90 * 0.2 * 5 / 30 = 3 >= 2), at the section.
-  expect_error(replaced(kMrac1, "gamma: 30", "gamma: 90"), {"controller", "stability condition", "controller:"});
+  // A rule the law checks (stability: gamma |b_p|max,pu = 90 * 0.2 * 5 / 30 = 3 >= 2), at the key it names.
+  expect_error(replaced(kMrac1, "gamma: 30", "gamma: 90"), {"controller.robust.gamma", "stability condition", "gamma: 90"});
+  // ... and a rule on a key the profile leaves to its default: at its section, saying so.
+  // (default gamma 0.5: 0.5 * 30 * 5 / 30 = 2.5 >= 2).
+  expect_error(replaced(replaced(kMrac1, "    gamma: 30\n", ""), "gain_abs_max: 0.2", "gain_abs_max: 30"),
+               {"controller.robust.gamma", "robust.gamma is not given", "  robust:"});
   // Keys of CMRAC or of the other form are unknown keys.
   expect_error(replaced(kMrac1, "  offset: true\n", "  offset: true\n  gamma_indirect: 0.1\n"),
                {"controller.gamma_indirect", "unknown key", "gamma_indirect"});
@@ -286,14 +291,47 @@ TEST(ControllerSection, ValuesOutOfRangeAreRejected) {
   expect_error(replaced(kCmrac, "gamma: 0.4", "gamma: -0.4"), {"controller.robust.gamma", "must be", "gamma: -0.4"});
   expect_error(replaced(kCmrac, "lambda: 0.95", "lambda: 1.5"),
                {"controller.identifier.lambda", "must be in (0, 1]", "lambda: 1.5"});
-  expect_error(replaced(kCmrac, "adaptation_decimation: 20", "adaptation_decimation: 0"),
-               {"controller.robust.adaptation_decimation", "", "adaptation_decimation: 0"});
+  expect_error(replaced(kCmrac, "adaptation_period_ticks: 20", "adaptation_period_ticks: 0"),
+               {"controller.robust.adaptation_period_ticks", "", "adaptation_period_ticks: 0"});
   expect_error(replaced(kCmrac, "poles: [0.70, 0.99]", "poles: [0.70, 1.2]"),
                {"controller.reference_model.poles", "(-1, 1)", "poles: [0.70, 1.2]"});
   expect_error(replaced(kCmrac, "  form: robust\n", "  form: robust\n  gamma_indirect: 2\n"),
                {"controller.gamma_indirect", "must be in (0, 2)", "gamma_indirect: 2"});
-  expect_error(replaced(kCmrac, "  form: robust\n", "  form: robust\n  k_p_sign: 0\n"),
-               {"controller.k_p_sign", "+1 or -1", "k_p_sign: 0"});
+  expect_error(replaced(kCmrac, "  form: robust\n", "  form: robust\n  plant: {gain_sign: 0}\n"),
+               {"controller.plant.gain_sign", "+1 or -1", "plant: {gain_sign: 0}"});
+}
+
+// One vocabulary for both orders (issue 11): the keys of the earlier, per-order
+// vocabularies are refused at their line, and the message names the key that
+// replaced them, so that an old profile never half-applies.
+TEST(ControllerSection, KeysOfTheEarlierVocabularyAreRefusedNamingTheirReplacement) {
+  expect_error(replaced(kCmrac, "  form: robust\n", "  form: robust\n  k_p_sign: 1\n"),
+               {"controller.k_p_sign", "renamed: write plant.gain_sign", "k_p_sign: 1"});
+  expect_error(replaced(kCmrac, "adaptation_period_ticks: 20", "adaptation_decimation: 20"),
+               {"controller.robust.adaptation_decimation", "renamed: write robust.adaptation_period_ticks",
+                "adaptation_decimation: 20"});
+  expect_error(replaced(kCmrac, "adaptation_period_ticks: 20", "freeze_on_saturation: true"),
+               {"controller.robust.freeze_on_saturation", "renamed: write robust.saturation",
+                "freeze_on_saturation: true"});
+}
+
+TEST(ControllerSection, BothOrdersShareTheSignSaturationAndPeriodKeys) {
+  const std::string two = replaced(replaced(kCmrac, "  form: robust\n", "  form: robust\n  plant: {gain_sign: 1}\n"),
+                                   "adaptation_period_ticks: 20", "adaptation_period_ticks: 20\n    saturation: adapt");
+  const auto& c2 = std::get<control::CmracSecondOrderConfig<false>>(parse_profile(kBase + two, kFile, {}).controller.law);
+  EXPECT_EQ(c2.plant.gain_sign, 1);
+  EXPECT_EQ(c2.robust.adaptation_period_ticks, 20);
+  EXPECT_EQ(c2.robust.saturation, control::SaturationHandling::adapt);
+  const std::string one = replaced(kMrac1, "adaptation_period_ticks: 10", "adaptation_period_ticks: 10\n    saturation: adapt");
+  const auto& c1 = std::get<control::FirstOrderLawConfig<true>>(parse_profile(kBase + one, kFile, {}).controller.law);
+  EXPECT_EQ(c1.plant.gain_sign, 1);
+  EXPECT_EQ(c1.adaptation_period_ticks, 10u);
+  EXPECT_EQ(c1.saturation, control::SaturationHandling::adapt);
+  // What only one order has is refused in the other, saying why.
+  expect_error(replaced(two, "saturation: adapt", "saturation: freeze_unless_sign_certain"),
+               {"controller.robust.saturation", "freeze, adapt", "saturation: freeze_unless_sign_certain"});
+  expect_error(replaced(kCmrac, "  form: robust\n", "  form: robust\n  plant: {gain_abs_max: 0.2}\n"),
+               {"controller.plant.gain_abs_max", "robust.rho_min, robust.rho_max", "plant: {gain_abs_max: 0.2}"});
 }
 
 TEST(ControllerSection, CrossFieldRulesAreRejectedAtTheirKey) {
@@ -302,6 +340,31 @@ TEST(ControllerSection, CrossFieldRulesAreRejectedAtTheirKey) {
                {"controller.robust.bounds.lower", "must be > 0", "lower: [-0.05"});
   expect_error(replaced(kCmrac, "output_max: 5000", "output_max: -1"),
                {"controller.scaling.output_max", "greater than output_min", "  scaling:"});
+}
+
+// `offset: true` selects the second-order laws with the offset parameter d
+// (and the identifier's ARX constant c), which match a shifted per-unit
+// range: 1000-5000 Nm parses, builds the law and prints a profile that loads
+// back to the same law.
+TEST(ControllerSection, SecondOrderOffsetLawsAreSelectableAndRoundTrip) {
+  std::string text = replaced(kCmrac, "order: 2\n", "order: 2\n  offset: true\n");
+  text = replaced(text, "output_min: 0, output_max: 5000", "output_min: 1000, output_max: 5000");
+  text = replaced(text, "theta0: [1.699, -0.6996, 0.003194, -0.002584]", "theta0: [1.699, -0.6996, 0.003194, -0.002584, 0]");
+  text = replaced(text, "lower: [0.05, -2, -50, -50]", "lower: [0.05, -2, -50, -50, -50]");
+  text = replaced(text, "upper: [20, 2, 50, 50]", "upper: [20, 2, 50, 50, 50]");
+  const Profile p = parse_profile(kBase + text, kFile, {});
+  const auto* c = std::get_if<control::CmracSecondOrderConfig<true>>(&p.controller.law);
+  ASSERT_NE(c, nullptr);
+  EXPECT_DOUBLE_EQ(c->scaling.output.min, 1000.0);
+  EXPECT_EQ(c->identifier.rls.theta0.size(), 5);
+  const std::string printed = describe(p);
+  EXPECT_NE(printed.find("  offset: true\n"), std::string::npos) << printed;
+  const Profile q = parse_profile(printed, kFile, {});
+  EXPECT_NE(std::get_if<control::CmracSecondOrderConfig<true>>(&q.controller.law), nullptr);
+  EXPECT_EQ(describe(q), printed);
+  // Without the offset the same range is refused (below), with a vector of the wrong length too.
+  expect_error(replaced(text, "[1.699, -0.6996, 0.003194, -0.002584, 0]", "[1.699, -0.6996, 0.003194, -0.002584]"),
+               {"controller.identifier.theta0", "5", "theta0: [1.699"});
 }
 
 // Second order: a shifted per-unit range has no offset parameter to match it

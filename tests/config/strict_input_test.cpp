@@ -342,9 +342,9 @@ TEST(Describe, TextsAreQuotedSoAProfileNameCannotAddKeys) {
 }
 
 TEST(Describe, EveryNumberLoadsAgainAndNoneIsNotFinite) {
-  // Robust MRAC-1 leaves plant.b_abs_min unset (NaN): it must not be printed.
+  // Robust MRAC-1 leaves plant.gain_abs_min unset (NaN): it must not be printed.
   const Profile p = parse_profile(kProfile, kFile,
-                                  {"controller={type: mrac, order: 1, form: robust, plant: {b_abs_max: 0.2}, "
+                                  {"controller={type: mrac, order: 1, form: robust, plant: {gain_abs_max: 0.2}, "
                                    "reference_model: {order: 1, time_constant_s: 30}, "
                                    "scaling: {output_min: 0, output_max: 50, input_min: 0, input_max: 5}}"});
   const std::string d = describe(p);

@@ -124,7 +124,7 @@ set_tests_properties(e2e.overrun_stall_real_clock PROPERTIES TIMEOUT 200)
 # a message, and --check-config output that cannot be injected into: a profile
 # name holding YAML (a line break, a key, a second document) prints quoted and
 # the printed profile runs the same loop; robust MRAC-1 with its defaults (no
-# theta0, no bounds, b_abs_min unset) loads, and prints no "nan".
+# theta0, no bounds, gain_abs_min unset) loads, and prints no "nan".
 add_test(NAME e2e.repeated_flag_exits_2 COMMAND ${expect} 2 "--config is given twice" $<TARGET_FILE:cmracd>
          --config ${heater} --config ${brake} --check-config)
 add_test(NAME e2e.hex_duration_exits_2 COMMAND ${expect} 2 "--duration must be a decimal number" $<TARGET_FILE:cmracd>
@@ -136,7 +136,7 @@ add_test(NAME e2e.set_breaking_another_key_is_blamed COMMAND ${expect} 2 "--set 
 add_test(NAME e2e.resolved.heater_name_with_yaml_inside COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
          --set "profile=\"heater\\nloop:\\n  period_s: 9\\n---\\nx: 1 # \\\"\"")
 add_test(NAME e2e.resolved.heater_robust_mrac_defaults COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
-         --set "controller={type: mrac, order: 1, offset: true, form: robust, reference_model: {order: 1, time_constant_s: 30}, plant: {b_abs_max: 0.2}, scaling: {output_min: 20, output_max: 50, input_min: 0, input_max: 5}}")
+         --set "controller={type: mrac, order: 1, offset: true, form: robust, reference_model: {order: 1, time_constant_s: 30}, plant: {gain_abs_max: 0.2}, scaling: {output_min: 20, output_max: 50, input_min: 0, input_max: 5}}")
 
 # A failing log or summary is reported with exit code 4 and the lost rows counted (issue 9).
 add_test(NAME e2e.log_failures_are_reported COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_failure.sh $<TARGET_FILE:cmracd> ${brake})

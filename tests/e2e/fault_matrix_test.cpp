@@ -235,12 +235,12 @@ TEST(FaultMatrix, StuckLoadCell) {
 }
 
 // A profile whose gain sign is wrong (a valve wired inverse-acting, written
-// as k_p_sign -1 with its bounds): the law drives the valve to a rail and the
+// as plant.gain_sign -1 with its bounds): the law drives the valve to a rail and the
 // error does not shrink. Issue 8's latch came from a wrong model frozen by
 // saturation; since issue 10 the identifier learns through saturation and
 // its estimates stay admissible, so that case no longer latches (below): a
 // sign error is what still does.
-const std::vector<std::string> kWrongSign{"controller.k_p_sign=-1",
+const std::vector<std::string> kWrongSign{"controller.plant.gain_sign=-1",
                                           "controller.robust.bounds={lower: [-20, -2, -50, -50], upper: [-0.05, 2, 50, 50]}",
                                           "controller.start_at_certainty_equivalence=false",
                                           "controller.theta0=[-0.4, 0, 0, 0]"};

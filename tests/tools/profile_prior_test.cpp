@@ -75,7 +75,7 @@ TEST_P(ShippedProfile, PriorIsWhatTheCommandPrintsFromTheShippedData) {
   EXPECT_EQ(o.prior.scaling.input_min, scaling["input_min"].as<double>());
   EXPECT_EQ(o.prior.scaling.input_max, scaling["input_max"].as<double>());
   EXPECT_EQ(o.prior.decimation, 1);
-  EXPECT_GE(controller["robust"]["adaptation_decimation"].as<int>(), 1);
+  EXPECT_GE(controller["robust"]["adaptation_period_ticks"].as<int>(), 1);
   const std::vector<double> theta0 = id["theta0"].as<std::vector<double>>();
   const std::vector<double> matrix = id["p0"]["matrix"].as<std::vector<double>>();
   ASSERT_EQ(theta0.size(), 4u);

@@ -79,7 +79,7 @@ std::string usage_text() {
          "  --output-range MIN,MAX, --input-range MIN,MAX\n"
          "                    the profile's scaling: output_min/max, input_min/max (required;\n"
          "                    MIN must be 0)\n"
-         "  --decimation M    the profile's robust.adaptation_decimation (default 1)\n"
+         "  --decimation M    the profile's robust.adaptation_period_ticks (default 1)\n"
          "  --gain-sigma S    floor: prior sd of the relative gain (default 1: x2 is one sd)\n"
          "  --pole-sigma S    floor: prior sd of each pole, absolute (default 0.01)\n"
          "  --other-sigma S   floor: isotropic remainder (default 1e-7)\n"

@@ -6,7 +6,7 @@
 // What the online identifier sees (control/second_order/cmrac.cpp): the ARX
 // regression y(t) = phi(t)^T x + e(t), phi = [y(t-1), y(t-2), u(t-1), u(t-2)],
 // in per unit (y / (output_max - output_min), u / (input_max - input_min)),
-// averaged over blocks of M = adaptation_decimation ticks. The batch estimate
+// averaged over blocks of M = adaptation_period_ticks ticks. The batch estimate
 // is therefore taken on exactly that regression: the same x = [-a_p1, -a_p2,
 // k_p, k_p b_p0] (averaging a linear equation keeps its coefficients), and the
 // residual of one block is the equation error of one online update, so its
@@ -40,7 +40,7 @@ struct PriorScaling {
 
 struct PriorOptions {
   PriorScaling scaling;
-  int decimation = 1;                // the robust form's adaptation_decimation M
+  int decimation = 1;                // the robust form's adaptation_period_ticks M
   double gain_sigma_rel = 1.0;       // s_g
   double pole_sigma = 0.01;          // s_p, absolute per pole per loop period
   double other_sigma = 1e-7;         // s_o: keeps the floor positive definite

@@ -1,7 +1,8 @@
 #pragma once
-// The coordinates a first-order law adapts in. The seed form works on raw
-// engineering values (identity); the robust form on per-unit signals
-// (signal_scaling.hpp): Y = (y - m_y) / S_y for y, r, y_m and U = (u - m_u) / S_u.
+// The coordinates a first-order law adapts in (common/per_unit.hpp), with the
+// first-order parameter maps. The seed form works on raw engineering values
+// (identity); the robust form on per-unit signals (signal_scaling.hpp):
+// Y = (y - m_y) / S_y for y, r, y_m and U = (u - m_u) / S_u.
 //
 // The plant y(t+1) = -a_p y + b_p u + c seen in per-unit is again first order,
 // with the same pole and
@@ -12,27 +13,19 @@
 //   theta = theta' S_u / S_y,  k = k' S_u / S_y,  d = m_u + S_u d' - m_y (theta + k).
 // Without an offset parameter nothing can absorb the constants C and c_m, so
 // the ranges must then start at zero (checked by the laws' configuration).
+#include "control/common/per_unit.hpp"
 #include "control/first_order/matching.hpp"
-#include "control/common/signal_scaling.hpp"
 
 namespace cmracd::control {
 
 template <bool HasOffset>
-class FirstOrderUnits {
+class FirstOrderUnits : public PerUnit {
  public:
   static constexpr int kN = kFirstOrderParameters<HasOffset>;
   using Params = FirstOrderParameters<HasOffset>;  // [theta, k (, d)] or [-a_p, b_p (, c)]
   using Jacobian = ident::Matrix<kN>;
 
-  explicit FirstOrderUnits(const SignalScaling& s)
-      : m_y_(s.output.min), s_y_(s.output.span()), m_u_(s.input.min), s_u_(s.input.span()) {}
-
-  double output(double y) const { return (y - m_y_) / s_y_; }  // y, r, y_m
-  double error(double e) const { return e / s_y_; }             // differences of outputs
-  double error_to_engineering(double e) const { return e * s_y_; }
-  double input(double u) const { return (u - m_u_) / s_u_; }
-  double input_to_engineering(double u) const { return m_u_ + s_u_ * u; }
-  double gain(double b) const { return b * s_u_ / s_y_; }  // b_p, per tick
+  explicit FirstOrderUnits(const SignalScaling& s) : PerUnit(s) {}
 
   // c_m of the reference model in these coordinates.
   double model_offset(const FirstOrderReferenceModel& m) const { return (m.b_m - 1.0 - m.a_m) * m_y_ / s_y_; }
@@ -96,9 +89,6 @@ class FirstOrderUnits {
     const Jacobian j = arx_jacobian();
     return s_y_ * s_y_ * (j * p_eng * j.transpose());
   }
-
- private:
-  double m_y_, s_y_, m_u_, s_u_;
 };
 
 }  // namespace cmracd::control

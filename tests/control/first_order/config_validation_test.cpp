@@ -48,7 +48,7 @@ TEST(FirstOrderConfig, CommonRules) {
     expect_law_rejected([](LawOffset& c) { c.reference_model.a_m = -1.0; }, "reference_model: ", form);
     expect_law_rejected([](LawOffset& c) { c.gamma = 0.0; }, "gamma must be finite and > 0", form);
     expect_law_rejected([](LawOffset& c) { c.gamma = kNan; }, "gamma must be finite and > 0", form);
-    expect_law_rejected([](LawOffset& c) { c.plant.b_sign = 0; }, "plant.b_sign must be +1 or -1", form);
+    expect_law_rejected([](LawOffset& c) { c.plant.gain_sign = 0; }, "plant.gain_sign must be +1 or -1", form);
     expect_law_rejected([](LawOffset& c) { c.theta0(0) = kNan; }, "theta0 must be finite", form);
     expect_law_rejected([](LawOffset& c) { c.dead_zone.absolute = -1.0; }, "dead_zone: ", form);
   }
@@ -63,14 +63,14 @@ TEST(FirstOrderConfig, SeedFormRules) {
         c.leakage.rate = 0.01;
       },
       "leakage is a robust-form modification", AdaptationForm::seed);
-  expect_law_rejected([](LawOffset& c) { c.law_period_ticks = 10; }, "law_period_ticks must be 1 in the seed form",
+  expect_law_rejected([](LawOffset& c) { c.adaptation_period_ticks = 10; }, "adaptation_period_ticks must be 1 in the seed form",
                       AdaptationForm::seed);
 }
 
 TEST(FirstOrderConfig, RobustFormRules) {
-  expect_law_rejected([](LawOffset& c) { c.scaling.output = {50.0, 20.0}; }, "scaling: output scaling");
-  expect_law_rejected([](LawOffset& c) { c.plant.b_abs_max = kNan; }, "plant.b_abs_max must be set");
-  expect_law_rejected([](LawOffset& c) { c.plant.b_abs_max = -0.1; }, "plant.b_abs_max must be set");
+  expect_law_rejected([](LawOffset& c) { c.scaling.output = {50.0, 20.0}; }, "scaling: output_max must be finite and greater than output_min");
+  expect_law_rejected([](LawOffset& c) { c.plant.gain_abs_max = kNan; }, "plant.gain_abs_max must be set");
+  expect_law_rejected([](LawOffset& c) { c.plant.gain_abs_max = -0.1; }, "plant.gain_abs_max must be set");
   // |b_p|max per-unit = 0.2 * 5 / 30 = 0.0333; gamma = 60 gives exactly 2.
   expect_law_rejected([](LawOffset& c) { c.gamma = 60.0; }, "stability condition 0 < gamma * |b_p|max (per-unit) < 2");
   expect_law_rejected([](LawOffset& c) { c.bounds.lower(0) = 10.0; }, "bounds: bounds need finite lower <= upper");
@@ -81,14 +81,14 @@ TEST(FirstOrderConfig, RobustFormRules) {
       },
       "leakage rate must be in (0, 1)");
   expect_law_rejected([](LawOffset& c) { c.bounds.lower(1) = 0.0; }, "bounds.lower[k] must be > 0");
-  expect_law_rejected([](LawOffset& c) { c.plant.b_sign = -1; }, "bounds.upper[k] must be < 0");
-  expect_law_rejected([](LawOffset& c) { c.theta0(1) = 10.0; }, "theta0 must lie inside bounds");
-  expect_law_rejected([](LawOffset& c) { c.law_period_ticks = 0; }, "law_period_ticks must be >= 1");
+  expect_law_rejected([](LawOffset& c) { c.plant.gain_sign = -1; }, "bounds.upper[k] must be < 0");
+  expect_law_rejected([](LawOffset& c) { c.theta0(1) = 10.0; }, "theta0 must lie inside robust.bounds");
+  expect_law_rejected([](LawOffset& c) { c.adaptation_period_ticks = 0; }, "adaptation_period_ticks must be >= 1");
   // Without an offset parameter a shifted range cannot be matched.
   auto no_offset = literature_law();
   no_offset.scaling.output = {-1.0, 1.0};
   EXPECT_NE(rejection([&] { control::MracFirstOrder<false> m(no_offset); })
-                .find("scaling.output.min and scaling.input.min must be 0 without an offset parameter"),
+                .find("scaling.output_min and scaling.input_min must be 0 without an offset parameter"),
             std::string::npos);
 }
 
@@ -111,10 +111,11 @@ TEST(FirstOrderConfig, CmracRules) {
   expect_cmrac_rejected([](CmracConfig& c) { c.gamma_couple = 0.1; }, "gamma_couple is the seed form's coupling");
   expect_cmrac_rejected([](CmracConfig& c) { c.gamma_indirect = 2.0; }, "gamma_indirect must be in (0, 2)");
   expect_cmrac_rejected([](CmracConfig& c) { c.gamma_indirect = 0.0; }, "gamma_indirect must be in (0, 2)");
-  expect_cmrac_rejected([](CmracConfig& c) { c.law.plant.b_abs_min = 0.0; }, "law.plant.b_abs_min must be finite");
-  expect_cmrac_rejected([](CmracConfig& c) { c.law.plant.b_abs_min = 0.3; }, "law.plant.b_abs_min must be finite");
+  expect_cmrac_rejected([](CmracConfig& c) { c.law.plant.gain_abs_min = 0.0; }, "plant.gain_abs_min must be > 0 and <= gain_abs_max");
+  expect_cmrac_rejected([](CmracConfig& c) { c.law.plant.gain_abs_min = 0.3; }, "plant.gain_abs_min must be > 0 and <= gain_abs_max");
+  expect_cmrac_rejected([](CmracConfig& c) { c.law.plant.gain_abs_min = kNan; }, "plant.gain_abs_min is required");
   expect_cmrac_rejected([](CmracConfig& c) { c.identifier.rls.theta0(1) = -0.05; },
-                        "identifier theta0[1] (initial b_p estimate) must have sign plant.b_sign");
+                        "identifier theta0[1] (initial b_p estimate) must have sign plant.gain_sign");
   expect_cmrac_rejected(
       [](CmracConfig& c) {
         c.identifier.rls.theta0(1) = 0.0;

@@ -127,11 +127,11 @@ TEST(FirstOrderConvergence, Heater) {
 }
 
 TEST(FirstOrderConvergence, HeaterWithTheMultiTickErrorModel) {
-  // law_period_ticks = 10, the setting noise_test.cpp needs: noise-free it
+  // adaptation_period_ticks = 10, the setting noise_test.cpp needs: noise-free it
   // must still converge, and CMRAC-RLS must keep its lead over MRAC.
   const Scenario sc{heater(), heater_output_chain(), 30.0, 40.0, 800, 200000, 8000};
   auto law = heater_law<true>();
-  law.law_period_ticks = 10;
+  law.adaptation_period_ticks = 10;
   const control::MracFirstOrder<true> mrac(law);
   const Convergence base = run_square(mrac, mrac.initial_state(20.0), sc, law.reference_model);
   report("heater-D10", "MRAC", base, base.settle_1pct);

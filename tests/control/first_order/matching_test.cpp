@@ -140,7 +140,7 @@ TEST(FirstOrderMatching, RobustLawAtThetaStarStaysThere) {
     auto law = heater_law<true>();
     const auto star = control::matching_parameters<true>(plant0.truth(), law.reference_model);
     law.theta0 = star;
-    law.law_period_ticks = d;
+    law.adaptation_period_ticks = d;
     const control::MracFirstOrder<true> mrac(law);
     auto s = mrac.initial_state(plant0.y);
     auto plant = plant0;

@@ -1,7 +1,7 @@
 // The heater's square-wave run of convergence_test.cpp with Gaussian
 // measurement noise of 0.2 degC (a plain thermocouple channel), reported and
 // checked: what the per-tick robust law does, what the multi-tick error model
-// (law_period_ticks) changes, and how far each identifier's closed-loop bias
+// (adaptation_period_ticks) changes, and how far each identifier's closed-loop bias
 // carries into CMRAC. e_c here includes the noise itself, so its RMS cannot
 // fall below 0.2 degC.
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ TEST(FirstOrderNoise, PerTickRobustMracDriftsIntoSaturation) {
 TEST(FirstOrderNoise, MultiTickErrorModelKeepsMracAtTheNoiseFloor) {
   // D = 10 ticks (2.5 s): the error's signal grows ~10-fold, its noise does not.
   auto law = heater_law<true>();
-  law.law_period_ticks = 10;
+  law.adaptation_period_ticks = 10;
   const control::MracFirstOrder<true> mrac(law);
   const NoisyRun r = run_noisy(mrac, law.reference_model);
   print("MRAC, D = 10:", r);
@@ -81,7 +81,7 @@ TEST(FirstOrderNoise, CmracInheritsItsIdentifiersClosedLoopBias) {
   // instruments is not; SL's gradient drifts.
   for (const auto kind : {IdentifierKind::rls, IdentifierKind::riv, IdentifierKind::sl}) {
     auto cfg = heater_cmrac<true>(kind);
-    cfg.law.law_period_ticks = 10;
+    cfg.law.adaptation_period_ticks = 10;
     const control::CmracFirstOrder<true> cmrac(cfg);
     const NoisyRun r = run_noisy(cmrac, cfg.law.reference_model);
     print(std::string("CMRAC-") + control::to_string(kind) + ", D = 10:", r);

@@ -100,7 +100,7 @@ ScoreModel score_model(const config::ControllerSpec& spec) {
 }
 
 // Inside what is physically known of both benches: stable poles and a
-// positive gain (b_sign / k_p_sign 1 in both profiles). Estimates in the
+// positive gain (plant.gain_sign 1 in both profiles). Estimates in the
 // order of ControlTelemetry: [-a_p, b_p (, c)] or [-a_p1, -a_p2, k_p, k_p b_p0].
 bool admissible(const control::ControlTelemetry& t, std::string& why) {
   const auto& e = t.estimates;

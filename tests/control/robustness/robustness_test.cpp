@@ -26,7 +26,7 @@ const std::set<std::string> kFailing = {
     // is projected into |-a^_p| <= 0.9999 (issue 10); what still fails:
     "Heater_FastPolePair_CrossoverSine_RmsLe2xNominal",      // RMS 2.67 x nominal (0.096 against 0.036 degC; the PI's 2.67)
     "Heater_Resonance_CrossoverSine_RmsLe2xNominal",         // RMS 18.7 x nominal (0.674 against 0.036 degC; the PI's 2.24)
-    "Heater_InitialModelPolesOff5pct_RmsLe1p5xNominal",      // --set refused: b_p 0.347 > b_abs_max 0.2
+    "Heater_InitialModelPolesOff5pct_RmsLe1p5xNominal",      // --set refused: b_p 0.347 > gain_abs_max 0.2
     "Heater_GainStepHalf_RecoveredWithin3Tau",               // recovered after 153 s, bound 90 s (never without change detection)
     "Heater_GainDriftToHalf_RmsLe2xNominal",                 // RMS 6.10 x nominal
     "Heater_GainDriftToDouble_RmsLe2xNominal",               // RMS 5.22 x nominal (7.77 x without change detection)

@@ -63,7 +63,7 @@ TEST(SecondOrderConfigValidation, PoleRadiusOfTheAdmissibleEstimates) {
 
 TEST(SecondOrderConfigValidation, CommonFields) {
   mrac_rejects([](auto& c) { c.reference_model.a_m2 = 1.5; }, "reference_model");
-  mrac_rejects([](auto& c) { c.k_p_sign = 0.5; }, "k_p_sign must be +1 or -1");
+  mrac_rejects([](auto& c) { c.plant.gain_sign = 0; }, "plant.gain_sign must be +1 or -1");
   mrac_rejects([](auto& c) { c.theta0(1) = std::nan(""); }, "theta0 must be finite");
   mrac_rejects([](auto& c) { c.scaling.output.max = c.scaling.output.min; }, "scaling");
   cmrac_rejects([](auto& c) { c.reference_model.b_m0 = 1.0; }, "reference_model");
@@ -73,20 +73,20 @@ TEST(SecondOrderConfigValidation, RobustLaw) {
   mrac_rejects([](auto& c) { c.robust.gamma = 0.0; }, "robust.gamma must be finite and > 0");
   mrac_rejects([](auto& c) { c.robust.rho_min = 5.0; }, "rho_min");
   mrac_rejects([](auto& c) { c.robust.gamma = 0.6; }, "robust.gamma * robust.rho_max must be < 2");
-  mrac_rejects([](auto& c) { c.robust.box.lower(kThetaK) = 0.0; }, "robust.box.lower[k] must be > 0");
-  mrac_rejects([](auto& c) { c.robust.box.lower(kTheta2) = 60.0; }, "robust.box");
+  mrac_rejects([](auto& c) { c.robust.bounds.lower(kThetaK) = 0.0; }, "robust.bounds.lower[k] must be > 0");
+  mrac_rejects([](auto& c) { c.robust.bounds.lower(kTheta2) = 60.0; }, "robust.bounds");
   mrac_rejects([](auto& c) {
     c.robust.leakage.kind = LeakageKind::sigma;
     c.robust.leakage.rate = 1.5;
   }, "robust.leakage");
   mrac_rejects([](auto& c) { c.robust.dead_zone.absolute = -1.0; }, "robust.dead_zone");
-  mrac_rejects([](auto& c) { c.robust.adaptation_decimation = 0; }, "adaptation_decimation must be in [1");
+  mrac_rejects([](auto& c) { c.robust.adaptation_period_ticks = 0; }, "adaptation_period_ticks must be in [1");
   mrac_rejects([](auto& c) { c.gamma_rho = 2.0; }, "gamma_rho must be in [0, 2)");
   mrac_rejects([](auto& c) { c.rho0 = -0.5; }, "rho0 must lie in");
-  mrac_rejects([](auto& c) { c.theta0(kTheta0) = -60.0; }, "theta0 must lie inside robust.box");
+  mrac_rejects([](auto& c) { c.theta0(kTheta0) = -60.0; }, "theta0 must lie inside robust.bounds");
   cmrac_rejects([](auto& c) { c.robust.gamma = 0.6; }, "robust.gamma * robust.rho_max must be < 2");
   // sgn(k_p) = -1 with k_m > 0: k* < 0, so the box must keep k below zero.
-  mrac_rejects([](auto& c) { c.k_p_sign = -1.0; }, "robust.box.upper[k] must be < 0");
+  mrac_rejects([](auto& c) { c.plant.gain_sign = -1; }, "robust.bounds.upper[k] must be < 0");
 }
 
 TEST(SecondOrderConfigValidation, SeedLaw) {
@@ -111,7 +111,7 @@ TEST(SecondOrderConfigValidation, CmracFields) {
   cmrac_rejects([](auto& c) { c.gamma_indirect = 0.0; }, "gamma_indirect must be in (0, 2)");
   cmrac_rejects([](auto& c) { c.b_p0_max = 1.0; }, "b_p0_max must be in (0, 1)");
   cmrac_rejects([](auto& c) { c.identifier.rls.theta0(2) = 0.0; }, "start_at_certainty_equivalence");
-  cmrac_rejects([](auto& c) { c.identifier.rls.theta0(2) *= 0.01; }, "must lie inside robust.box");
+  cmrac_rejects([](auto& c) { c.identifier.rls.theta0(2) *= 0.01; }, "must lie inside robust.bounds");
 }
 
 TEST(SecondOrderConfigValidation, StructuredPrior) {

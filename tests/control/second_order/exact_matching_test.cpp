@@ -115,8 +115,8 @@ TEST(SecondOrderExactMatching, CmracRobustWithOffsetStartsAtItsCertaintyEquivale
   cfg.identifier.rls.theta0 = x0;
   cfg.identifier.rls.p0 = 1e-6 * ident::Matrix<5>::Identity();
   cfg.start_at_certainty_equivalence = true;
-  cfg.robust.box.lower << 0.05, -2, -50, -50, -10;
-  cfg.robust.box.upper << 20, 2, 50, 50, 10;
+  cfg.robust.bounds.lower << 0.05, -2, -50, -50, -10;
+  cfg.robust.bounds.upper << 20, 2, 50, 50, 10;
   cfg.robust.rho_max = 4.0;
   const CmracSecondOrder<true> c(cfg);
   EXPECT_NEAR(c.initial_theta()(kThetaOffset), -x0(4) / x0(2), 1e-12);  // d* = -c / (k_p (1 + b_m0)), b_m0 = 0

@@ -4,7 +4,7 @@
 //     beyond its DC gain and dominant pole, even without noise: hence the warm start
 //     with a structured prior (control/second_order/prior.hpp).
 //  2. With 0.2 % FS noise a per-tick identifier is biased; block averages of the
-//     exact 1-ms regression (adaptation_decimation M) remove the bias: hence M = 20.
+//     exact 1-ms regression (adaptation_period_ticks M) remove the bias: hence M = 20.
 //  3. Of RLS, RIV (external instruments y_m, r) and SL, only RLS with directional
 //     forgetting keeps the prior's structure: hence RLS.
 #include <gtest/gtest.h>

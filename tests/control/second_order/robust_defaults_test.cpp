@@ -70,7 +70,7 @@ TEST(SecondOrderBumplessStart, AtAnOperatingPointTheFirstCommandIsTheAppliedOne)
 
 // The plant's gain is 0.6 of what the identifier starts with, and the set-point
 // 4500 Nm needs 14.8 V on it: the valve sits at 10 V for the whole run. The direct
-// step is frozen (freeze_on_saturation), but the identifier sees the applied 10 V and
+// step is frozen (robust.saturation: freeze), but the identifier sees the applied 10 V and
 // the indirect step moves theta towards theta* of the true plant. Before (issue 10),
 // the indirect step was skipped on every limited block and theta never moved.
 TEST(SecondOrderSaturation, IdentificationAndTheIndirectStepGoOnWhileLimited) {
@@ -140,7 +140,7 @@ TEST(SecondOrderIndirectTelemetry, TakenSkippedAndWhy) {
   // A box whose k range excludes k* = 0.93: the certainty-equivalence theta is outside.
   auto narrow = test::water_brake_cmrac_robust();
   narrow.start_at_certainty_equivalence = false;
-  narrow.robust.box.upper(kThetaK) = 0.8;
+  narrow.robust.bounds.upper(kThetaK) = 0.8;
   narrow.theta0 = test::water_brake_theta_star();
   narrow.theta0(kThetaK) = 0.8;
   n = count(narrow);
@@ -161,7 +161,7 @@ TEST(SecondOrderScaling, ShiftedRangeWithoutOffsetIsRefusedWithTheRuleAndTheFix)
     FAIL() << "a 1000-5000 Nm range without an offset parameter was accepted";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("scaling.output.min"), std::string::npos) << what;
+    EXPECT_NE(what.find("scaling.output_min"), std::string::npos) << what;
     EXPECT_NE(what.find("offset"), std::string::npos) << what;
   }
   auto mrac = test::water_brake_mrac_robust();

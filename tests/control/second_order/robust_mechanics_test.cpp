@@ -38,7 +38,7 @@ TEST(SecondOrderRobustLaw, OneAugmentedErrorStepByHand) {
 
 TEST(SecondOrderRobustLaw, DecimationAdaptsOncePerBlockOnAverages) {
   auto cfg = unit_mrac();
-  cfg.robust.adaptation_decimation = 4;
+  cfg.robust.adaptation_period_ticks = 4;
   const MracSecondOrder<false> c(cfg);
   auto s = c.initial_state(0.5, 0.4, 0.5);
   for (int t = 1; t <= 12; ++t) {
@@ -51,7 +51,7 @@ TEST(SecondOrderRobustLaw, DecimationAdaptsOncePerBlockOnAverages) {
 
 TEST(SecondOrderRobustLaw, FreezesOnOperatorCommandAndSaturation) {
   auto cfg = unit_mrac();
-  cfg.robust.adaptation_decimation = 3;
+  cfg.robust.adaptation_period_ticks = 3;
   const MracSecondOrder<false> c(cfg);
   auto s = c.initial_state(0.5, 0.4, 0.5);
   c.step(s, {0.5, 0.6, 0.4, false, false});  // held on the first tick of the block
@@ -80,8 +80,8 @@ TEST(SecondOrderRobustLaw, DeadZoneHoldsAndProjectionBounds) {
   EXPECT_TRUE(s.telemetry.flags & kInDeadZone);
 
   cfg = unit_mrac();
-  cfg.robust.box.lower = cfg.theta0;  // theta may only fall: every step is clipped back
-  cfg.robust.box.upper = cfg.theta0 + Theta::Constant(1.0);
+  cfg.robust.bounds.lower = cfg.theta0;  // theta may only fall: every step is clipped back
+  cfg.robust.bounds.upper = cfg.theta0 + Theta::Constant(1.0);
   const MracSecondOrder<false> box(cfg);
   s = box.initial_state(0.5, 0.4, 0.5);
   box.step(s, {0.5, 0.6, 0.4, false, true});

@@ -43,7 +43,7 @@ CmracSecondOrder<false> hand_cmrac() {
   c.reference_model.a_m2 = 0.25;
   c.reference_model.k_m = 0.25;
   c.reference_model.b_m0 = 0.0;
-  c.k_p_sign = 1.0;
+  c.plant.gain_sign = 1;
   c.identifier.kind = IdentifierKind::rls;
   c.identifier.rls.forgetting = ident::Forgetting::none;
   c.identifier.rls.theta0 << 1.0, -0.21, 0.5, 0.1;

@@ -1,5 +1,5 @@
 // Closed loops the water brake does not exercise: a negative plant gain (k_p < 0,
-// k_p_sign = -1, so sgn(k*) = -1 and the box keeps k < 0) and a reference-model
+// plant.gain_sign = -1, so sgn(k*) = -1 and the box keeps k < 0) and a reference-model
 // zero b_m0 != 0 (sensitivity-filter pole Lambda = -b_m0, after eq. 2.9). A sign
 // or a b_m0 term handled wrongly in the matching, the filters, the gradients or the
 // laws makes these loops diverge or settle away from theta* (they did in scratch
@@ -75,7 +75,7 @@ template <class Config>
 void common(Config& c, const SecondOrderReferenceModel& m, double k_p_sign, const Theta& theta_star) {
   c.form = AdaptationForm::robust;
   c.reference_model = m;
-  c.k_p_sign = k_p_sign;
+  c.plant.gain_sign = static_cast<int>(k_p_sign);
   c.scaling = SignalScaling::identity();
   c.theta0 = 1.3 * theta_star;
   c.theta0(kTheta1) = theta_star(kTheta1) + 0.1;
@@ -84,8 +84,8 @@ void common(Config& c, const SecondOrderReferenceModel& m, double k_p_sign, cons
   c.robust.rho_min = 0.1;
   c.robust.rho_max = 6.0;  // gamma rho_max = 1.8 < 2
   const double ks = rho_sign(m, k_p_sign);
-  c.robust.box.lower << (ks > 0 ? 0.01 : -20.0), -0.99, -20, -20;
-  c.robust.box.upper << (ks > 0 ? 20.0 : -0.01), 0.99, 20, 20;
+  c.robust.bounds.lower << (ks > 0 ? 0.01 : -20.0), -0.99, -20, -20;
+  c.robust.bounds.upper << (ks > 0 ? 20.0 : -0.01), 0.99, 20, 20;
 }
 
 MracSecondOrder<false> mrac(const SecondOrderReferenceModel& m, double k_p) {
@@ -155,7 +155,7 @@ TEST(SecondOrderClosedLoop, NegativeGainAndModelZeroSeedCmrac) {
   const Theta ts = matching_theta<false>(plant(k_p), kModelWithZero);
   c.form = AdaptationForm::seed;
   c.reference_model = kModelWithZero;
-  c.k_p_sign = -1.0;
+  c.plant.gain_sign = -1;
   c.theta0 = 1.3 * ts;
   c.identifier.kind = IdentifierKind::rls;
   c.identifier.rls.forgetting = ident::Forgetting::none;
