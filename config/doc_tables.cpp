@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "config/profile_keys.hpp"
+#include "config/supervisor_section.hpp"
 
 namespace cmracd::config {
 
@@ -17,6 +18,7 @@ std::vector<DocTable> doc_tables() {
       {"output", markdown_table(output_keys().rows())},
       {"log", markdown_table(log_keys().rows())},
       {"summary", markdown_table(summary_keys().rows())},
+      {"supervisor", markdown_table(supervisor_key_rows())},
   };
 }
 

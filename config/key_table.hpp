@@ -57,6 +57,7 @@ class KeyTable {
     k.write = [=](std::ostream& os, const S& v) { os << v.*field; };
     k.is_set = [=](const S& v) { return std::isfinite(v.*field); };
     k.fallback = [=](const S& v) { return shown(v.*field); };
+    k.default_text_applies = [=](const S& v) { return !std::isfinite(v.*field); };
     keys_.push_back(std::move(k));
     return *this;
   }
@@ -113,13 +114,91 @@ class KeyTable {
       if (const auto child = s.section_if(key)) sub.read(*child, v.*field);
     };
     k.write_block = [=](std::ostream& os, const S& v, int indent) { sub.write(os, v.*field, indent); };
-    k.sub_rows = [=]() { return sub.rows(); };
+    k.sub_rows = [=](const S& defaults) { return sub.rows_from(defaults.*field); };
     keys_.push_back(std::move(k));
     return *this;
   }
 
+  // The keys of `sub` in this same mapping (a block of keys several
+  // mappings share, e.g. a detector's response), filling `field`.
+  template <class Sub>
+  KeyTable& merge(Sub S::*field, const KeyTable<Sub>& sub) {
+    Key k = make("", "", "", "", Presence::optional);
+    k.read = [=](const YamlSection& s, S& v) { sub.read_keys(s, v.*field); };
+    k.write_inline = [=](std::ostream& os, const S& v, int indent) { sub.write(os, v.*field, indent); };
+    k.sub_rows = [=](const S& defaults) { return sub.rows_from(defaults.*field); };
+    k.merged = true;
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // A list of mappings, each declared by `item`, at most `max_count`.
+  template <class Item>
+  KeyTable& list(std::string name, std::vector<Item> S::*field, const KeyTable<Item>& item, std::size_t max_count) {
+    Key k = make(std::move(name), "list", "", "", Presence::optional);
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v) {
+      (v.*field).clear();
+      for (const YamlSection& e : s.sections(key)) {
+        Item one{};
+        item.read(e, one);
+        (v.*field).push_back(std::move(one));
+      }
+      if ((v.*field).size() > max_count) s.fail(key, "at most " + std::to_string(max_count) + " entries");
+    };
+    k.write_block = [=](std::ostream& os, const S& v, int indent) {
+      for (const Item& one : v.*field) {
+        std::ostringstream entry;
+        use_exact_numbers(entry);
+        item.write(entry, one, indent + 2);
+        std::string text = entry.str();
+        text[static_cast<std::size_t>(indent)] = '-';  // "  - key: ..." for the entry's first key
+        os << text;
+      }
+    };
+    k.is_set = [=](const S& v) { return !(v.*field).empty(); };
+    k.sub_rows = [=](const S&) {
+      std::vector<KeyRow> rows = item.rows_from(Item{});
+      for (KeyRow& r : rows) r.key = "[]." + r.key;
+      return rows;
+    };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // One of `options` (the YAML word and the value it stands for).
+  template <class E>
+  KeyTable& choice(std::string name, E S::*field, std::vector<std::pair<std::string, E>> options, std::string meaning) {
+    Key k = make(std::move(name), "word", "", std::move(meaning), Presence::optional);
+    std::vector<std::string> words;
+    for (const auto& o : options) words.push_back(o.first);
+    for (const auto& w : words) k.allowed += (k.allowed.empty() ? "" : ", ") + ("`" + w + "`");
+    const std::string key = k.name;
+    const auto word_of = [options](E e) {
+      for (const auto& o : options)
+        if (o.second == e) return o.first;
+      return std::string("?");
+    };
+    k.read = [=](const YamlSection& s, S& v) {
+      const std::string w = s.choice_or(key, word_of(v.*field), words);
+      for (const auto& o : options)
+        if (o.first == w) v.*field = o.second;
+    };
+    k.write = [=](std::ostream& os, const S& v) { os << word_of(v.*field); };
+    k.fallback = [=](const S& v) { return "`" + word_of(v.*field) + "`"; };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // Write the last key (a section) only when `pred` holds (e.g. it names a channel).
+  KeyTable& written_if(std::function<bool(const S&)> pred) {
+    keys_.back().is_set = std::move(pred);
+    return *this;
+  }
+
   // Docs only: what the default means, shown after it ("0 (normal scheduler)"),
-  // or the whole default cell when the value itself says nothing ("no limit").
+  // or the whole default cell when the value itself says nothing ("no limit"):
+  // for a number, only where the default is unset (NaN) or unbounded.
   KeyTable& default_means(std::string note) {
     keys_.back().default_note = std::move(note);
     return *this;
@@ -137,8 +216,12 @@ class KeyTable {
   // Every declared key from `s` into `v` (absent keys keep v's values), then
   // refuses the keys nobody declared.
   void read(const YamlSection& s, S& v) const {
-    for (const Key& k : keys_) k.read(s, v);
+    read_keys(s, v);
     s.finish();
+  }
+  // The same without finish(): for a table merged into a larger mapping.
+  void read_keys(const YamlSection& s, S& v) const {
+    for (const Key& k : keys_) k.read(s, v);
   }
 
   // "key: value" lines at `indent` spaces; an optional key without a value
@@ -146,12 +229,16 @@ class KeyTable {
   void write(std::ostream& os, const S& v, int indent) const {
     const std::string pad(static_cast<std::size_t>(indent), ' ');
     for (const Key& k : keys_) {
+      if (k.write_inline) {
+        k.write_inline(os, v, indent);
+        continue;
+      }
+      if (k.is_set && !k.is_set(v)) continue;
       if (k.write_block) {
         os << pad << k.name << ":\n";
         k.write_block(os, v, indent + 2);
         continue;
       }
-      if (k.is_set && !k.is_set(v)) continue;
       os << pad << k.name << ": ";
       k.write(os, v);
       os << "\n";
@@ -159,20 +246,20 @@ class KeyTable {
   }
 
   // The docs table's rows, defaults from a default-constructed S.
-  std::vector<KeyRow> rows() const {
-    const S defaults{};
+  std::vector<KeyRow> rows() const { return rows_from(S{}); }
+  // ... with the defaults of `defaults` (a section's defaults are its parent's).
+  std::vector<KeyRow> rows_from(const S& defaults) const {
     std::vector<KeyRow> out;
     for (const Key& k : keys_) {
       if (k.sub_rows) {
-        for (KeyRow r : k.sub_rows()) {
-          r.key = k.name + "." + r.key;
+        for (KeyRow r : k.sub_rows(defaults)) {
+          if (!k.merged) r.key = k.name + (r.key.rfind("[]", 0) == 0 ? "" : ".") + r.key;
           out.push_back(std::move(r));
         }
         continue;
       }
-      std::string fallback = k.presence == Presence::required ? "required"
-                             : !k.default_text.empty()       ? k.default_text
-                                                             : k.fallback(defaults);
+      const bool text = !k.default_text.empty() && (!k.default_text_applies || k.default_text_applies(defaults));
+      std::string fallback = k.presence == Presence::required ? "required" : text ? k.default_text : k.fallback(defaults);
       if (!k.default_note.empty()) fallback += " (" + k.default_note + ")";
       out.push_back({k.name, k.type, k.unit.empty() ? "—" : k.unit, fallback, k.allowed, k.meaning});
     }
@@ -185,10 +272,13 @@ class KeyTable {
     Presence presence = Presence::optional;
     std::function<void(const YamlSection&, S&)> read;
     std::function<void(std::ostream&, const S&)> write;
-    std::function<void(std::ostream&, const S&, int)> write_block;
+    std::function<void(std::ostream&, const S&, int)> write_block;   // a section or list below the key
+    std::function<void(std::ostream&, const S&, int)> write_inline;  // merged keys
     std::function<bool(const S&)> is_set;
     std::function<std::string(const S&)> fallback;
-    std::function<std::vector<KeyRow>()> sub_rows;
+    std::function<std::vector<KeyRow>(const S&)> sub_rows;
+    std::function<bool(const S&)> default_text_applies;  // empty: always
+    bool merged = false;
   };
 
   static Key make(std::string name, std::string type, std::string unit, std::string meaning, Presence p) {

@@ -1,6 +1,7 @@
 #pragma once
 // The `supervisor:` section of a profile onto daemon/supervisor's plain
-// config (docs/supervisor.md has every key and its default). Optional: a
+// config (docs/supervisor.md has every key and its default, generated from
+// the declarations in supervisor_section.cpp). Optional: a
 // profile without it gets the defaults, which suit both shipped benches.
 //
 //   supervisor:
@@ -16,6 +17,7 @@
 #include <string>
 
 #include "config/controller_spec.hpp"
+#include "config/key_table.hpp"
 #include "config/yaml_section.hpp"
 #include "daemon/supervisor/supervisor_config.hpp"
 
@@ -31,5 +33,8 @@ SupervisorSection parse_supervisor(const std::optional<YamlSection>& supervisor,
 
 // The resolved section as YAML text for --check-config; loads back to the same structs.
 std::string describe(const SupervisorSection& s);
+
+// Every key of the section, for its table in docs/supervisor.md (config/doc_tables.cpp).
+std::vector<KeyRow> supervisor_key_rows();
 
 }  // namespace cmracd::config

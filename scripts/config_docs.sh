@@ -7,4 +7,4 @@ cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build/release}
 cmake -S . -B "$build" -G Ninja >/dev/null
 cmake --build "$build" --target cmracd-config-docs
-"$build/tools/config_docs/cmracd-config-docs" docs/configuration*.md
+"$build/tools/config_docs/cmracd-config-docs" docs/configuration*.md docs/supervisor.md

@@ -110,8 +110,8 @@ class CmracSecondOrder {
 
   // Equilibrium at the measured y0 and the applied u0 (engineering units): the
   // reference model starts at y_m(0) = y0, the filters and the identifier's
-  // histories at (y0, u0), so e_c(0) = 0 (bumpless). r0 (the first reference) is not
-  // needed for that: kept so that callers passing it compile.
+  // histories at (y0, u0), so e_c(0) = 0 (bumpless). (y0, u0, r0) is every law's
+  // start contract; r0, the first reference, is not needed here.
   State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
 
   // theta [k, theta1, theta2, theta0 (, d)], the ARX estimates

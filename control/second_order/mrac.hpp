@@ -67,8 +67,8 @@ class MracSecondOrder {
   // Equilibrium at the measured y0 and the applied u0 (engineering units): the
   // reference model starts at y_m(0) = y0 and the filters at (y0, u0), so e_c(0) = 0;
   // u(0) = theta^T varpi(0) equals u0 when theta matches the plant and r(0) = y0
-  // (a prefilter started at y0). r0 (the first reference) is not needed for that:
-  // kept so that callers passing it compile.
+  // (a prefilter started at y0). (y0, u0, r0) is every law's start contract; r0,
+  // the first reference, is not needed here.
   State initial_state(double y0 = 0.0, double u0 = 0.0, double r0 = 0.0) const;
 
   // theta [k, theta1, theta2, theta0 (, d)]: ControlTelemetry's theta.

@@ -26,5 +26,5 @@ add_test(NAME config.fuzz_self_test
 
 # The docs' key tables are the declarations' (config/doc_tables.hpp): fails
 # while docs/configuration*.md and config/ differ (bash scripts/config_docs.sh).
-file(GLOB CMRACD_CONFIG_DOCS ${PROJECT_SOURCE_DIR}/docs/configuration*.md)
+file(GLOB CMRACD_CONFIG_DOCS ${PROJECT_SOURCE_DIR}/docs/configuration*.md ${PROJECT_SOURCE_DIR}/docs/supervisor.md)
 add_test(NAME config.docs_tables COMMAND cmracd-config-docs --check ${CMRACD_CONFIG_DOCS})
