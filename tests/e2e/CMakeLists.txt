@@ -13,6 +13,18 @@ add_test(NAME e2e.air_heater_sim COMMAND ${run} $<TARGET_FILE:cmracd> ${profiles
 # robust CMRAC-2 holds RMS e_c at the 10 Nm sensor noise (0.2 % FS); 15 Nm is 0.3 % FS.
 add_test(NAME e2e.water_brake_sim COMMAND ${run} $<TARGET_FILE:cmracd> ${profiles}/water_brake_sim.yaml 20 2000 15.0
          --set log.decimation=10)
+# The offset CMRAC-2 (offset: true, issue 11) over a per-unit range that does
+# not start at 0 (1000-5000 Nm, which the law without d refuses), its prior the
+# profile's mapped to that range (k_p and k_p b_p0 x 5000/4000, c = 1000 (a1 + a2
+# - 1) / 4000): the same 15 Nm bound (measured 10.0 Nm, as the nominal profile).
+set(brake_offset --set controller.offset=true
+    --set "controller.scaling={output_min: 1000, output_max: 5000, input_min: 0, input_max: 10}"
+    --set "controller.identifier.theta0=[1.698731545, -0.699332719, 0.0039918, -0.0032282, -0.00015029]"
+    --set "controller.identifier.p0={structured_prior: {equation_noise_sigma: 3.0e-4}}"
+    --set "controller.robust.bounds={lower: [0.05, -2, -50, -50, -50], upper: [20, 2, 50, 50, 50]}")
+add_test(NAME e2e.water_brake_sim_offset_law COMMAND ${run} $<TARGET_FILE:cmracd> ${profiles}/water_brake_sim.yaml 20 2000 15.0
+         --set log.decimation=10 ${brake_offset})
+set_tests_properties(e2e.water_brake_sim_offset_law PROPERTIES TIMEOUT 300)
 add_test(NAME e2e.bad_config_exits_2 COMMAND ${expect} 2 "controller.robust.gamma"
          $<TARGET_FILE:cmracd> --config ${profiles}/water_brake_sim.yaml --set controller.robust.gamma=-1
          --clock virtual --duration 1)
@@ -34,6 +46,7 @@ add_test(NAME e2e.resolved.air_heater_sim COMMAND ${roundtrip} $<TARGET_FILE:cmr
 add_test(NAME e2e.resolved.water_brake_sim COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2)
 add_test(NAME e2e.resolved.water_brake_sim_gain_change COMMAND ${roundtrip} $<TARGET_FILE:cmracd>
          ${profiles}/water_brake_sim_gain_change.yaml 2)
+add_test(NAME e2e.resolved.water_brake_offset_law COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${brake} 2 ${brake_offset})
 add_test(NAME e2e.resolved.heater_sl COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
          --set "controller.identifier={kind: sl, theta0: [0.9, 0.1, 0], sl: {alpha: 0.5, beta: 2}}")
 add_test(NAME e2e.resolved.heater_riv_matrix_p0 COMMAND ${roundtrip} $<TARGET_FILE:cmracd> ${heater} 200
