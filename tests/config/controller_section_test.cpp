@@ -318,12 +318,14 @@ TEST(ControllerSection, KeysOfTheEarlierVocabularyAreRefusedNamingTheirReplaceme
 TEST(ControllerSection, BothOrdersShareTheSignSaturationAndPeriodKeys) {
   const std::string two = replaced(replaced(kCmrac, "  form: robust\n", "  form: robust\n  plant: {gain_sign: 1}\n"),
                                    "adaptation_period_ticks: 20", "adaptation_period_ticks: 20\n    saturation: adapt");
-  const auto& c2 = std::get<control::CmracSecondOrderConfig<false>>(parse_profile(kBase + two, kFile, {}).controller.law);
+  const Profile p2 = parse_profile(kBase + two, kFile, {});
+  const auto& c2 = std::get<control::CmracSecondOrderConfig<false>>(p2.controller.law);
   EXPECT_EQ(c2.plant.gain_sign, 1);
   EXPECT_EQ(c2.robust.adaptation_period_ticks, 20);
   EXPECT_EQ(c2.robust.saturation, control::SaturationHandling::adapt);
   const std::string one = replaced(kMrac1, "adaptation_period_ticks: 10", "adaptation_period_ticks: 10\n    saturation: adapt");
-  const auto& c1 = std::get<control::FirstOrderLawConfig<true>>(parse_profile(kBase + one, kFile, {}).controller.law);
+  const Profile p1 = parse_profile(kBase + one, kFile, {});
+  const auto& c1 = std::get<control::FirstOrderLawConfig<true>>(p1.controller.law);
   EXPECT_EQ(c1.plant.gain_sign, 1);
   EXPECT_EQ(c1.adaptation_period_ticks, 10u);
   EXPECT_EQ(c1.saturation, control::SaturationHandling::adapt);
