@@ -83,10 +83,6 @@ struct ParameterBox {
   }
   // Largest |value| the box allows for element i (used in stability checks).
   double magnitude_bound(int i) const { return std::fmax(std::fabs(lower(i)), std::fabs(upper(i))); }
-  void validate(const char* what) const {
-    if (!lower.allFinite() || !upper.allFinite() || !(lower.array() <= upper.array()).all())
-      throw std::invalid_argument(std::string(what) + ": bounds need finite lower <= upper");
-  }
 };
 
 // The projection box of a robust law (`robust.bounds`, both orders): finite,

@@ -16,12 +16,6 @@ struct LinearRange {
   double max = 1.0;
 
   double span() const { return max - min; }
-  double to_pu(double v) const { return (v - min) / span(); }
-  double from_pu(double pu) const { return min + pu * span(); }
-  void validate(const char* what) const {
-    if (!std::isfinite(min) || !std::isfinite(max) || !(max > min))
-      throw std::invalid_argument(std::string(what) + ": range needs finite min < max");
-  }
 };
 
 struct SignalScaling {
@@ -29,10 +23,6 @@ struct SignalScaling {
   LinearRange input{0.0, 1.0};   // u (e.g. 0-10 V)
 
   static SignalScaling identity() { return {}; }
-  void validate() const {
-    output.validate("output scaling");
-    input.validate("input scaling");
-  }
 };
 
 // The rules of a robust law's per-unit ranges, the same in both orders, with
