@@ -6,14 +6,28 @@ namespace {
 
 // Channel names become CSV column names, telemetry keys and --set targets
 // in the daemon; a comma or a dot in one would corrupt all three.
-std::string channel_name(const YamlSection& s, const std::string* base) {
-  const std::string name = base ? s.text_or("name", *base) : s.text("name");
+std::string identifier_rule(const std::string& name) {
   const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
   const auto digit = [](char c) { return c >= '0' && c <= '9'; };
   bool ok = !name.empty() && letter(name.front());
   for (char c : name) ok = ok && (letter(c) || digit(c));
-  if (!ok) s.fail("name", "must be an identifier (letters, digits and _, not starting with a digit), got '" + name + "'");
-  return name;
+  return ok ? "" : "must be an identifier (letters, digits and _, not starting with a digit), got '" + name + "'";
+}
+
+// name and scaling, the keys input and output channels share.
+template <class C>
+void common_keys(KeyTable<C>& t, const std::string& scaling_meaning) {
+  t.text("name", &C::name, "an identifier: letters, digits, `_`, not starting with a digit; unique",
+         "the name the profile, the log and telemetry use", Presence::unless_preset)
+      .rule([](const C& c) { return identifier_rule(c.name); });
+  t.custom(
+      "scaling",
+      [](const YamlSection& s, C& c, Over over) {
+        if (over == Over::defaults) c.scaling = parse_scaling(s.section("scaling"));
+        else if (const auto given = s.section_if("scaling")) c.scaling = parse_scaling(*given);
+      },
+      [](std::ostream& os, const C& c, int indent) { write_scaling(os, "scaling", c.scaling, indent); },
+      {{"scaling", "scaling", "—", "preset's; required without", "a scaling (below)", scaling_meaning}});
 }
 
 }  // namespace
@@ -55,24 +69,36 @@ hal::LinearScaling parse_scaling(const YamlSection& s) {
   return m;
 }
 
-hal::InputChannelConfig read_input_channel(const YamlSection& s, const hal::InputChannelConfig* base) {
-  hal::InputChannelConfig c;
-  c.name = channel_name(s, base ? &base->name : nullptr);
-  const auto scaling = base ? s.section_if("scaling") : std::optional<YamlSection>(s.section("scaling"));
-  c.scaling = scaling ? parse_scaling(*scaling) : base->scaling;
-  c.stale_timeout_s = s.number_or("stale_timeout_s", base ? base->stale_timeout_s : 0.0, Range::non_negative());
-  return c;
+const KeyTable<hal::InputChannelConfig>& input_channel_keys() {
+  using C = hal::InputChannelConfig;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    common_keys(k, "raw ↔ engineering");
+    k.number("stale_timeout_s", &C::stale_timeout_s, Range::non_negative(), "s",
+             "a missing sample is held as stale this long, then the channel is a fault");
+    return k;
+  }();
+  return t;
 }
 
-hal::OutputChannelConfig read_output_channel(const YamlSection& s, const hal::OutputChannelConfig* base) {
-  hal::OutputChannelConfig c;
-  c.name = channel_name(s, base ? &base->name : nullptr);
-  const auto scaling = base ? s.section_if("scaling") : std::optional<YamlSection>(s.section("scaling"));
-  c.scaling = scaling ? parse_scaling(*scaling) : base->scaling;
-  // Inside the engineering range: checked by hal's OutputChannelConfig::validate,
-  // whose message states the range.
-  c.safe_value = s.number_or("safe_value", base ? base->safe_value : 0.0, Range::any());
-  return c;
+const KeyTable<hal::OutputChannelConfig>& output_channel_keys() {
+  using C = hal::OutputChannelConfig;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    common_keys(k, "engineering range = the admissible command range");
+    // Inside the engineering range: hal's OutputChannelConfig::validate, whose message states the range.
+    k.number("safe_value", &C::safe_value, Range::any(), "engineering",
+             "written on safe state and on a non-finite command")
+        .allowed("inside the scaling's engineering range");
+    return k;
+  }();
+  return t;
+}
+
+void write_scaling(std::ostream& os, const std::string& key, const hal::LinearScaling& s, int indent) {
+  os << std::string(static_cast<std::size_t>(indent), ' ') << key << ": {raw_min: " << s.raw_min
+     << ", raw_max: " << s.raw_max << ", eng_min: " << s.eng_min << ", eng_max: " << s.eng_max
+     << ", tolerance_raw: " << s.tolerance_raw << "}\n";
 }
 
 }  // namespace cmracd::config

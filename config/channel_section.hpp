@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include <ostream>
+
+#include "config/key_table.hpp"
 #include "config/yaml_section.hpp"
 #include "hal/channel.hpp"
 
@@ -24,12 +27,15 @@ const std::vector<std::string>& scaling_kinds();
 // Reads and finishes a scaling mapping.
 hal::LinearScaling parse_scaling(const YamlSection& s);
 
-// Read a channel's own keys (name, scaling, stale_timeout_s / safe_value)
-// from `s`, each defaulting to `base`'s value when `base` is given (a
-// preset's channel); without a base, name and scaling are required. They do
-// not finish `s`: the caller's section may hold more keys (a null input's
-// value).
-hal::InputChannelConfig read_input_channel(const YamlSection& s, const hal::InputChannelConfig* base);
-hal::OutputChannelConfig read_output_channel(const YamlSection& s, const hal::OutputChannelConfig* base);
+// A channel's own keys (name, scaling, stale_timeout_s / safe_value), to
+// merge into the mapping that holds the channel (a null input adds `value`,
+// a CAN channel `frame`). Read over a preset's channel (Over::preset) every
+// key keeps the preset's value; without one, name and scaling are required.
+const KeyTable<hal::InputChannelConfig>& input_channel_keys();
+const KeyTable<hal::OutputChannelConfig>& output_channel_keys();
+
+// "scaling: {raw_min: .., raw_max: .., eng_min: .., eng_max: .., tolerance_raw: ..}"
+// at `indent`: every kind resolved to its linear form, which reads back the same.
+void write_scaling(std::ostream& os, const std::string& key, const hal::LinearScaling& s, int indent);
 
 }  // namespace cmracd::config

@@ -2,7 +2,12 @@
 
 #include <stdexcept>
 
+#include "config/channel_section.hpp"
+#include "config/hal_section.hpp"
 #include "config/profile_keys.hpp"
+#include "config/sim_plant_section.hpp"
+#include "config/sim_section.hpp"
+#include "config/socketcan_section.hpp"
 #include "config/supervisor_section.hpp"
 
 namespace cmracd::config {
@@ -10,6 +15,17 @@ namespace cmracd::config {
 namespace {
 const std::string kBegin = "<!-- keys: ";
 const std::string kEnd = "<!-- end keys -->";
+
+// The rows below `prefix` ("schedule[]."), without it: a list's entry table.
+std::vector<KeyRow> rows_below(std::vector<KeyRow> rows, const std::string& prefix) {
+  std::vector<KeyRow> out;
+  for (KeyRow& r : rows)
+    if (r.key.rfind(prefix, 0) == 0) {
+      r.key = r.key.substr(prefix.size());
+      out.push_back(std::move(r));
+    }
+  return out;
+}
 }  // namespace
 
 std::vector<DocTable> doc_tables() {
@@ -19,6 +35,20 @@ std::vector<DocTable> doc_tables() {
       {"log", markdown_table(log_keys().rows())},
       {"summary", markdown_table(summary_keys().rows())},
       {"supervisor", markdown_table(supervisor_key_rows())},
+      {"hal.sim", markdown_table(sim_keys().rows(Rows::collapsed))},
+      {"hal.sim.plant.arx", markdown_table(plant_kind_rows(hal::sim::PlantKind::arx))},
+      {"hal.sim.plant.transfer_function", markdown_table(plant_kind_rows(hal::sim::PlantKind::transfer_function))},
+      {"hal.sim.plant.first_order_thermal", markdown_table(plant_kind_rows(hal::sim::PlantKind::first_order_thermal))},
+      {"hal.sim.plant.water_brake", markdown_table(plant_kind_rows(hal::sim::PlantKind::water_brake))},
+      {"hal.sim.actuator", markdown_table(actuator_keys().rows())},
+      {"hal.sim.sensor", markdown_table(sensor_keys().rows())},
+      {"hal.sim.schedule", markdown_table(rows_below(sim_keys().rows(), "schedule[]."))},
+      {"hal.sim.faults", markdown_table(rows_below(sim_keys().rows(), "faults[]."))},
+      {"hal.input_channel", markdown_table(input_channel_keys().rows())},
+      {"hal.output_channel", markdown_table(output_channel_keys().rows())},
+      {"hal.null_driver", markdown_table(null_driver_keys().rows(Rows::collapsed))},
+      {"hal.socketcan", markdown_table(socketcan_keys().rows(Rows::lists_collapsed))},
+      {"hal.socketcan.frame", markdown_table(can_frame_keys().rows())},
   };
 }
 

@@ -1,15 +1,34 @@
 #include "config/hal_section.hpp"
 
 #include <memory>
+#include <sstream>
 #include <optional>
 #include <vector>
 
 #include "config/channel_section.hpp"
+#include "config/exact_numbers.hpp"
 #include "config/hal_field_mapping.hpp"
 #include "config/sim_section.hpp"
 #include "config/socketcan_section.hpp"
 
 namespace cmracd::config {
+
+const KeyTable<hal::NullDriverConfig>& null_driver_keys() {
+  static const KeyTable<hal::NullDriverConfig> t = [] {
+    KeyTable<hal::NullInputConfig> input;
+    input.merge(&hal::NullInputConfig::channel, input_channel_keys());
+    input.number("value", &hal::NullInputConfig::value, Range::any(), "engineering",
+                 "the constant reading");  // converted to raw once, read every tick
+    KeyTable<hal::NullDriverConfig> k;
+    k.list("inputs", &hal::NullDriverConfig::inputs, input, hal::kMaxInputChannels, "channels, names unique")
+        .about("input channels, each with `value`: the constant reading, engineering units (default 0)");
+    k.list("outputs", &hal::NullDriverConfig::outputs, output_channel_keys(), hal::kMaxOutputChannels,
+           "channels, names unique")
+        .about("output channels; writes are accepted and counted");
+    return k;
+  }();
+  return t;
+}
 
 namespace {
 
@@ -35,26 +54,7 @@ DriverKind read_driver(const YamlSection& hal) {
 
 hal::NullDriverConfig parse_null_driver(const YamlSection& s) {
   hal::NullDriverConfig c;
-  const std::vector<YamlSection> inputs = s.sections("inputs");
-  const std::vector<YamlSection> outputs = s.sections("outputs");
-  if (inputs.size() > hal::kMaxInputChannels)
-    s.fail("inputs", "at most " + std::to_string(hal::kMaxInputChannels) + " channels, got " +
-                         std::to_string(inputs.size()));
-  if (outputs.size() > hal::kMaxOutputChannels)
-    s.fail("outputs", "at most " + std::to_string(hal::kMaxOutputChannels) + " channels, got " +
-                          std::to_string(outputs.size()));
-  for (const YamlSection& in : inputs) {
-    hal::NullInputConfig input;
-    input.channel = read_input_channel(in, nullptr);
-    input.value = in.number_or("value", 0.0, Range::any());  // engineering units, read every tick
-    in.finish();
-    c.inputs.push_back(input);
-  }
-  for (const YamlSection& out : outputs) {
-    c.outputs.push_back(read_output_channel(out, nullptr));
-    out.finish();
-  }
-  s.finish();
+  null_driver_keys().read(s, c);
   // Unique names, scalings, safe values in range: hal's rules.
   hal_detail::with_hal_errors_mapped(s, "null_driver", "the built-in defaults",
                                      [&] { (void)std::make_unique<hal::NullDriver>(c); });
@@ -89,6 +89,25 @@ HalSelection parse_hal(const YamlSection& hal, double loop_period_s) {
   if (null_driver) out.null_driver = parse_null_driver(*null_driver);
   if (socketcan) out.socketcan = parse_socketcan(*socketcan);
   return out;
+}
+
+void write_hal(std::ostream& out, const HalSelection& h) {
+  std::ostringstream os;
+  use_exact_numbers(os);  // the shortest text that reads back as the same double
+  os << "hal:\n  driver: " << to_string(h.driver) << "\n";
+  if (h.driver == DriverKind::sim) {
+    os << "  sim:\n";
+    sim_keys().write(os, h.sim, 4);
+  }
+  if (h.driver == DriverKind::null) {
+    os << "  null_driver:\n";
+    null_driver_keys().write(os, h.null_driver, 4);
+  }
+  if (h.driver == DriverKind::socketcan) {
+    os << "  socketcan:\n";
+    socketcan_keys().write(os, h.socketcan, 4);
+  }
+  out << os.str();
 }
 
 }  // namespace cmracd::config

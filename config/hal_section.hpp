@@ -15,7 +15,10 @@
 // selected one's, so that switching with `--set hal.driver=null_driver`
 // never meets an error the file was hiding. The selected driver's section
 // is required.
+#include <ostream>
 #include <string>
+
+#include "config/key_table.hpp"
 
 #include "config/yaml_section.hpp"
 #include "hal/null_driver.hpp"
@@ -47,11 +50,15 @@ struct HalSelection {
 // loop_period_s: the loop's period, which is the sim's period.
 HalSelection parse_hal(const YamlSection& hal, double loop_period_s);
 
-// The selection as a `hal:` mapping in the layout parse_hal reads, with
-// every key resolved (a preset's values written out, no preset key; `none`
-// for a lifted limit; scalings in their linear form), for --check-config.
-// Only the selected driver's section is written. parse_hal of the result
-// gives the same structs back (tests/config/hal_section_test.cpp).
-YAML::Node hal_to_yaml(const HalSelection& selection);
+// The selection as the `hal:` mapping parse_hal reads, with every key
+// resolved (a preset's values written out, no preset key; `none` for a
+// lifted limit; scalings in their linear form), for --check-config, written
+// by the same declarations that read it. Only the selected driver's section
+// is written. parse_hal of the result gives the same structs back
+// (tests/config/hal_section_test.cpp).
+void write_hal(std::ostream& os, const HalSelection& selection);
+
+// The null driver's keys (its docs table).
+const KeyTable<hal::NullDriverConfig>& null_driver_keys();
 
 }  // namespace cmracd::config

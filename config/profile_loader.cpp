@@ -193,12 +193,7 @@ std::string describe(const Profile& p) {
      << quoted_text(p.name) << "\n";
   os << "loop:\n";
   loop_keys().write(os, p, 2);
-  YAML::Node hal_doc;
-  hal_doc["hal"] = hal_to_yaml(p.hal);
-  YAML::Emitter hal_out;  // yaml-cpp quotes what needs it; non-ASCII escaped, as quoted_text does
-  hal_out.SetOutputCharset(YAML::EscapeNonAscii);
-  hal_out << hal_doc;
-  os << hal_out.c_str() << "\n";
+  write_hal(os, p.hal);
   describe_reference(os, p.program, p.prefilter);
   os << describe(p.controller);
   os << "output:\n";

@@ -2,9 +2,11 @@
 
 #include <climits>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include "config/channel_section.hpp"
 #include "config/hal_field_mapping.hpp"
@@ -14,7 +16,6 @@
 namespace cmracd::config {
 
 namespace sim = hal::sim;
-using hal_detail::bound_or;
 
 namespace {
 
@@ -43,32 +44,67 @@ void check_arx_preset_period(const YamlSection& s, const std::string& preset, co
                          " s; use preset water_brake (the continuous-time brake) or give plant a and b");
 }
 
-// The YAML spells enumerators as hal's to_string() does; the lists are
+// The YAML spells enumerators as hal's to_string() does; the options are
 // built from it so that a renamed or added enumerator cannot drift apart.
 template <class E>
-std::vector<std::string> names_of(int count) {
-  std::vector<std::string> names;
-  for (int i = 0; i < count; ++i) names.emplace_back(sim::to_string(static_cast<E>(i)));
-  return names;
+std::vector<std::pair<std::string, E>> options_of(E last) {
+  std::vector<std::pair<std::string, E>> options;
+  for (int i = 0; i <= static_cast<int>(last); ++i) options.emplace_back(sim::to_string(static_cast<E>(i)), static_cast<E>(i));
+  return options;
 }
 
-template <class E>
-E enum_from(const std::vector<std::string>& names, const std::string& name) {
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<E>(i);
-  return E{};  // unreachable: choice() admits only the names
+// A scheduled value's range is its parameter's.
+std::string schedule_value_rule(const sim::ScheduleEntry& e) {
+  Range rule = Range::any();  // gain_scale, output_offset
+  if (e.parameter == sim::ScheduledParameter::time_constant_scale) rule = Range::positive();
+  if (e.parameter == sim::ScheduledParameter::ambient_degc) rule = Range{-273.15, 1e308, false, false};
+  if (e.parameter == sim::ScheduledParameter::speed_rpm) rule = Range::non_negative();
+  return rule.contains(e.value) ? "" : rule.describe() + ", got " + hal::format_value(e.value);
 }
 
-const std::vector<std::string>& parameter_names() {
-  static const std::vector<std::string> names =
-      names_of<sim::ScheduledParameter>(static_cast<int>(sim::ScheduledParameter::speed_rpm) + 1);
-  return names;
+KeyTable<sim::ScheduleEntry> schedule_entry_keys() {
+  using E = sim::ScheduleEntry;
+  KeyTable<E> k;
+  k.number("time_s", &E::time_s, Range::non_negative(), "s since the run's first read", "when", Presence::required)
+      .allowed("≥ 0, ≥ the previous entry's");  // non-decreasing: hal's check
+  k.choice("parameter", &E::parameter, options_of(sim::ScheduledParameter::speed_rpm), "what changes",
+           Presence::required)
+      .allowed("`gain_scale`, `output_offset` (every plant); `time_constant_scale`, `ambient_degc` "
+               "(`first_order_thermal`); `speed_rpm` (`water_brake`)");
+  k.number("value", &E::value, Range::any(), "the parameter's", "the new value (a scale is absolute, not cumulative)",
+           Presence::required)
+      .allowed("`time_constant_scale` > 0; `speed_rpm` ≥ 0; `ambient_degc` ≥ −273.15; others finite")
+      .rule(schedule_value_rule);
+  return k;
 }
 
-const std::vector<std::string>& fault_names() {
-  static const std::vector<std::string> names =
-      names_of<sim::FaultKind>(static_cast<int>(sim::FaultKind::stall) + 1);
-  return names;
+// A fault's value: raw units, or seconds for a stall; what it needs depends on the kind.
+void read_fault_value(const YamlSection& e, sim::FaultEvent& f, Over) {
+  using K = sim::FaultKind;
+  if (f.kind == K::out_of_range || f.kind == K::spike) f.value = e.number("value", Range::any());
+  else if (f.kind == K::stall) f.value = e.number("value", Range::open_closed(0.0, 60.0));
+  else if (f.kind == K::stuck) f.value = e.number_or("value", f.value, Range::any());  // absent: its first sample
+  else if (e.has("value")) e.fail("value", "applies only to faults of kind stuck, out_of_range, spike and stall");
+}
+
+KeyTable<sim::FaultEvent> fault_keys() {
+  using F = sim::FaultEvent;
+  KeyTable<F> k;
+  k.choice("kind", &F::kind, options_of(sim::FaultKind::stall), "the fault", Presence::required);
+  k.number("start_s", &F::start_s, Range::non_negative(), "s since the run's first read", "when it starts",
+           Presence::required);
+  k.bound("duration_s", &F::duration_s, Range::positive(), kInf, "s", "how long (at least one tick)")
+      .default_means("to the end");
+  k.custom(
+      "value", read_fault_value,
+      [](std::ostream& os, const F& f, int indent) {
+        if (!std::isnan(f.value)) os << std::string(static_cast<std::size_t>(indent), ' ') << "value: " << f.value << "\n";
+      },
+      {{"value", "number", "raw (`stall`: s)",
+        "`stuck`: the sample of the first faulty tick; `out_of_range`, `spike`, `stall`: required",
+        "finite (`stall`: (0, 60]); only for `stuck`, `out_of_range`, `spike`, `stall`",
+        "the raw value the sample freezes at / reads / jumps by; a stall's length"}});
+  return k;
 }
 
 void read_power_electronics(const YamlSection& pe, sim::ActuatorModelConfig& c) {
@@ -92,88 +128,173 @@ void read_power_electronics(const YamlSection& pe, sim::ActuatorModelConfig& c) 
 
 }  // namespace
 
-sim::ActuatorModelConfig parse_actuator(const YamlSection& s, const sim::ActuatorModelConfig& base) {
-  sim::ActuatorModelConfig c = base;
-  const bool has_in = s.has("lut_input");
-  const bool has_out = s.has("lut_output");
-  const auto pe = s.section_if("lut_power_electronics");
-  if (pe && (has_in || has_out))
-    s.fail(has_in ? "lut_input" : "lut_output", "cannot be given with lut_power_electronics (both set the table)");
-  if (has_in != has_out)
-    s.fail(has_in ? "lut_input" : "lut_output",
-           std::string("needs ") + (has_in ? "lut_output" : "lut_input") + " too (a table is given whole)");
-  // [] and [] remove a preset's table. Equal lengths, order: hal's LookupTable.
-  c.lut_input = s.numbers_if("lut_input", 0, sim::kMaxLookupPoints).value_or(c.lut_input);
-  c.lut_output = s.numbers_if("lut_output", 0, sim::kMaxLookupPoints).value_or(c.lut_output);
-  if (pe) read_power_electronics(*pe, c);
-  c.lag_time_constant_s = s.number_or("lag_time_constant_s", base.lag_time_constant_s, Range::non_negative());
-  c.rate_limit_per_s = bound_or(s, "rate_limit_per_s", base.rate_limit_per_s, Range::positive(), kInf);
-  c.dead_band = s.number_or("dead_band", base.dead_band, Range::non_negative());
-  c.min = bound_or(s, "min", base.min, Range::any(), -kInf);
-  c.max = bound_or(s, "max", base.max, Range::any(), kInf);  // > min: hal's check, at this key
-  s.finish();
-  return c;
+const KeyTable<sim::ActuatorModelConfig>& actuator_keys() {
+  using C = sim::ActuatorModelConfig;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    // Equal lengths, order: hal's LookupTable. [] and [] remove a preset's table.
+    k.numbers("lut_input", &C::lut_input, 0, sim::kMaxLookupPoints, "plant input", "the table's breakpoints")
+        .allowed("0 .. 128 finite numbers, strictly increasing; with `lut_output`");
+    k.numbers("lut_output", &C::lut_output, 0, sim::kMaxLookupPoints, "plant input",
+              "the values at the breakpoints (held beyond the ends)")
+        .allowed("as many as `lut_input`; with it");
+    k.custom(
+        "lut_power_electronics",
+        [](const YamlSection& s, C& c, Over) {
+          const bool has_in = s.has("lut_input");
+          const bool has_out = s.has("lut_output");
+          const auto pe = s.section_if("lut_power_electronics");
+          if (pe && (has_in || has_out))
+            s.fail(has_in ? "lut_input" : "lut_output", "cannot be given with lut_power_electronics (both set the table)");
+          if (has_in != has_out)
+            s.fail(has_in ? "lut_input" : "lut_output",
+                   std::string("needs ") + (has_in ? "lut_output" : "lut_input") + " too (a table is given whole)");
+          if (pe) read_power_electronics(*pe, c);
+        },
+        [](std::ostream&, const C&, int) {},  // written as the table it gives
+        {{"lut_power_electronics", "mapping", "—", "—", "not with `lut_input`/`lut_output`",
+          "the heater's table, generated (below)"}});
+    k.number("lag_time_constant_s", &C::lag_time_constant_s, Range::non_negative(), "s", "first-order lag")
+        .default_means("none");
+    k.bound("rate_limit_per_s", &C::rate_limit_per_s, Range::positive(), kInf, "plant input / s", "travel speed");
+    k.number("dead_band", &C::dead_band, Range::non_negative(), "plant input", "total width of the backlash band");
+    k.bound("min", &C::min, Range::any(), -kInf, "plant input", "lower travel limit").allowed("finite");
+    k.bound("max", &C::max, Range::any(), kInf, "plant input", "upper travel limit")
+        .allowed("finite, > `min`");  // hal's check, at this key
+    return k;
+  }();
+  return t;
 }
 
-sim::SensorModelConfig parse_sensor(const YamlSection& s, const sim::SensorModelConfig& base) {
-  sim::SensorModelConfig c;
-  c.lag_time_constant_s = s.number_or("lag_time_constant_s", base.lag_time_constant_s, Range::non_negative());
-  c.bias_raw = s.number_or("bias_raw", base.bias_raw, Range::any());
-  c.white_sigma_raw = s.number_or("white_sigma_raw", base.white_sigma_raw, Range::non_negative());
-  c.coloured_sigma_raw = s.number_or("coloured_sigma_raw", base.coloured_sigma_raw, Range::non_negative());
-  c.coloured_pole = s.number_or("coloured_pole", base.coloured_pole, Range::open(-1.0, 1.0));  // a stable AR(1)
-  c.clip_min_raw = bound_or(s, "clip_min_raw", base.clip_min_raw, Range::any(), -kInf);
-  c.clip_max_raw = bound_or(s, "clip_max_raw", base.clip_max_raw, Range::any(), kInf);
-  c.adc_bits = static_cast<int>(s.integer_or("adc_bits", base.adc_bits, 0, 24));
-  c.adc_min_raw = s.number_or("adc_min_raw", base.adc_min_raw, Range::any());
-  c.adc_max_raw = s.number_or("adc_max_raw", base.adc_max_raw, Range::any());
-  s.finish();
-  return c;
+const KeyTable<sim::SensorModelConfig>& sensor_keys() {
+  using C = sim::SensorModelConfig;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    k.number("lag_time_constant_s", &C::lag_time_constant_s, Range::non_negative(), "s", "sensor lag")
+        .default_means("none");
+    k.number("bias_raw", &C::bias_raw, Range::any(), "raw", "constant offset");
+    k.number("white_sigma_raw", &C::white_sigma_raw, Range::non_negative(), "raw", "std of the white noise");
+    k.number("coloured_sigma_raw", &C::coloured_sigma_raw, Range::non_negative(), "raw",
+             "σ of the AR(1) driving noise, c(k) = a c(k−1) + σ w(k)");
+    k.number("coloured_pole", &C::coloured_pole, Range::open(-1.0, 1.0), "—",
+             "a of the AR(1) (stationary variance σ²/(1 − a²))");  // a stable AR(1)
+    k.bound("clip_min_raw", &C::clip_min_raw, Range::any(), -kInf, "raw", "lower amplifier rail").allowed("finite");
+    k.bound("clip_max_raw", &C::clip_max_raw, Range::any(), kInf, "raw", "upper amplifier rail")
+        .allowed("finite, > `clip_min_raw`");
+    k.integer("adc_bits", &C::adc_bits, 0, 24, "bits", "ADC resolution").default_means("no quantization");
+    k.number("adc_min_raw", &C::adc_min_raw, Range::any(), "raw", "ADC range low end");
+    k.number("adc_max_raw", &C::adc_max_raw, Range::any(), "raw", "ADC range high end")
+        .allowed("finite, > `adc_min_raw` (with `adc_bits` > 0)");
+    return k;
+  }();
+  return t;
 }
 
-std::vector<sim::ScheduleEntry> parse_schedule(const YamlSection& simsec) {
-  const std::vector<YamlSection> entries = simsec.sections("schedule");
-  if (entries.size() > sim::kMaxScheduleEntries)
-    simsec.fail("schedule", "at most " + std::to_string(sim::kMaxScheduleEntries) + " entries, got " +
-                                std::to_string(entries.size()));
-  std::vector<sim::ScheduleEntry> out;
-  for (const YamlSection& e : entries) {
-    sim::ScheduleEntry entry;
-    entry.time_s = e.number("time_s", Range::non_negative());  // non-decreasing: hal's check
-    const std::string name = e.choice("parameter", parameter_names());
-    Range rule = Range::any();  // gain_scale, output_offset
-    if (name == "time_constant_scale") rule = Range::positive();
-    if (name == "ambient_degc") rule = Range{-273.15, 1e308, false, false};
-    if (name == "speed_rpm") rule = Range::non_negative();
-    entry.value = e.number("value", rule);
-    entry.parameter = enum_from<sim::ScheduledParameter>(parameter_names(), name);
-    e.finish();
-    out.push_back(entry);
-  }
-  return out;
+namespace {
+
+// An optional channel or transducer: read over `base` when written, and
+// written back when present.
+template <class T>
+void optional_key(KeyTable<sim::SimDriverConfig>& k, const std::string& name, std::optional<T> sim::SimDriverConfig::*field,
+                  std::function<void(const YamlSection&, std::optional<T>&)> read,
+                  std::function<void(std::ostream&, const T&, int)> write, KeyRow row) {
+  k.custom(
+      name,
+      [=](const YamlSection& s, sim::SimDriverConfig& c, Over) {
+        if (const auto section = s.section_if(name)) read(*section, c.*field);
+      },
+      [=](std::ostream& os, const sim::SimDriverConfig& c, int indent) {
+        if (c.*field) write(os, *(c.*field), indent);
+      },
+      {std::move(row)});
 }
 
-std::vector<sim::FaultEvent> parse_faults(const YamlSection& simsec) {
-  const std::vector<YamlSection> events = simsec.sections("faults");
-  if (events.size() > sim::kMaxFaultEvents)
-    simsec.fail("faults", "at most " + std::to_string(sim::kMaxFaultEvents) + " events, got " +
-                              std::to_string(events.size()));
-  std::vector<sim::FaultEvent> out;
-  for (const YamlSection& e : events) {
-    sim::FaultEvent event;
-    event.kind = enum_from<sim::FaultKind>(fault_names(), e.choice("kind", fault_names()));
-    event.start_s = e.number("start_s", Range::non_negative());
-    event.duration_s = bound_or(e, "duration_s", kInf, Range::positive(), kInf);  // absent or none: to the end
-    // Raw units. stuck: absent holds the sample of the fault's first tick.
-    if (event.kind == sim::FaultKind::out_of_range || event.kind == sim::FaultKind::spike)
-      event.value = e.number("value", Range::any());
-    else if (event.kind == sim::FaultKind::stall) event.value = e.number("value", Range::open_closed(0.0, 60.0));
-    else if (event.kind == sim::FaultKind::stuck) event.value = e.number_or("value", event.value, Range::any());
-    else if (e.has("value")) e.fail("value", "applies only to faults of kind stuck, out_of_range, spike and stall");
-    e.finish();
-    out.push_back(event);
-  }
-  return out;
+template <class Channel>
+std::function<void(std::ostream&, const Channel&, int)> channel_writer(const std::string& name,
+                                                                       const KeyTable<Channel>& keys) {
+  return [name, &keys](std::ostream& os, const Channel& c, int indent) {
+    os << std::string(static_cast<std::size_t>(indent), ' ') << name << ":\n";
+    keys.write(os, c, indent + 2);
+  };
+}
+
+}  // namespace
+
+const KeyTable<sim::SimDriverConfig>& sim_keys() {
+  using C = sim::SimDriverConfig;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    k.custom(
+        "preset", [](const YamlSection&, C&, Over) {}, [](std::ostream&, const C&, int) {},  // read by parse_sim
+        {{"preset", "word", "—", "`none`", "`none`, `air_heater`, `water_brake`, `water_brake_arx`",
+          "the bench to start from (below)"}});
+    k.integer("seed", &C::seed, 0, LONG_MAX, "", "the random streams' seed; same seed, same run bit for bit")
+        .allowed("0 .. 2⁶³−1");
+    k.number("initial_input", &C::initial_input, Range::any(), "plant input",
+             "the command at which actuator, delay and plant start at rest");
+    k.integer("input_delay_samples", &C::input_delay_samples, 0, sim::kMaxDelaySamples, "ticks",
+              "pure delay between actuator and plant");
+    k.integer("max_catch_up_ticks", &C::max_catch_up_ticks, 1, 1'000'000, "ticks",
+              "a read later than this skips ahead (counted)");
+    k.custom(
+        "plant",
+        [](const YamlSection& s, C& c, Over over) {
+          if (over == Over::defaults) c.plant = parse_plant(s.section("plant"), nullptr);
+          else if (const auto p = s.section_if("plant")) c.plant = parse_plant(*p, &c.plant);
+        },
+        [](std::ostream& os, const C& c, int indent) {
+          os << std::string(static_cast<std::size_t>(indent), ' ') << "plant:\n";
+          plant_keys().write(os, c.plant, indent + 2);
+        },
+        {{"plant", "mapping", "—", "preset's; required without", "below", "the plant"}});
+    k.section("actuator", &C::actuator, actuator_keys()).about("actuator dynamics").default_is("preset's, else ideal");
+    k.section("sensor", &C::sensor, sensor_keys()).about("measurement chain").default_is("preset's, else ideal");
+    k.list("schedule", &C::schedule, schedule_entry_keys(), sim::kMaxScheduleEntries)
+        .about("parameter changes during the run")
+        .default_is("preset's, else none");
+    k.list("faults", &C::faults, fault_keys(), sim::kMaxFaultEvents, "events")
+        .about("scripted faults")
+        .default_is("preset's, else none");
+    // The channels the loop sees, whose names the rest of the profile refers to.
+    k.section("measurement", &C::measurement, input_channel_keys(), Presence::unless_preset)
+        .about("the measured channel (input 0)")
+        .allowed("an input channel");
+    k.section("command", &C::command, output_channel_keys(), Presence::unless_preset)
+        .about("the actuator channel (output 0)")
+        .allowed("an output channel");
+    // The bench's digital channels for the supervisor (e-stop in, watchdog out): optional.
+    optional_key<hal::InputChannelConfig>(
+        k, "estop", &C::estop,
+        [](const YamlSection& s, std::optional<hal::InputChannelConfig>& c) {
+          hal::InputChannelConfig estop = c.value_or(sim::SimDriver::digital_input("estop"));
+          input_channel_keys().read(s, estop, Over::preset);
+          c = estop;
+        },
+        channel_writer("estop", input_channel_keys()),
+        {"estop", "mapping", "—", "none", "an input channel", "the e-stop input (0/1) for the supervisor"});
+    optional_key<hal::OutputChannelConfig>(
+        k, "watchdog", &C::watchdog,
+        [](const YamlSection& s, std::optional<hal::OutputChannelConfig>& c) {
+          hal::OutputChannelConfig watchdog = c.value_or(sim::SimDriver::digital_output("watchdog"));
+          output_channel_keys().read(s, watchdog, Over::preset);
+          c = watchdog;
+        },
+        channel_writer("watchdog", output_channel_keys()),
+        {"watchdog", "mapping", "—", "none", "an output channel", "the hardware-watchdog output for the supervisor"});
+    for (const auto& [name, field, meaning] :
+         {std::tuple{"actuator_transducer", &C::actuator_transducer,
+                     "the physics raw → plant input, if it differs from the command's calibration"},
+          std::tuple{"sensor_transducer", &C::sensor_transducer,
+                     "the physics plant output → raw, if it differs from the measurement's calibration"}}) {
+      const std::string key = name;
+      optional_key<hal::LinearScaling>(
+          k, key, field, [](const YamlSection& s, std::optional<hal::LinearScaling>& c) { c = parse_scaling(s); },
+          [key](std::ostream& os, const hal::LinearScaling& s, int indent) { write_scaling(os, key, s, indent); },
+          {key, "scaling", "—", "the channel's scaling", "a scaling", meaning});
+    }
+    return k;
+  }();
+  return t;
 }
 
 sim::SimDriverConfig parse_sim(const YamlSection& s, double period_s) {
@@ -186,46 +307,9 @@ sim::SimDriverConfig parse_sim(const YamlSection& s, double period_s) {
 
   sim::SimDriverConfig c = base;
   c.period_s = period_s;
-  c.seed = static_cast<std::uint64_t>(s.integer_or("seed", static_cast<long>(base.seed), 0, LONG_MAX));
-  c.initial_input = s.number_or("initial_input", base.initial_input, Range::any());
-  c.input_delay_samples =
-      static_cast<int>(s.integer_or("input_delay_samples", base.input_delay_samples, 0, sim::kMaxDelaySamples));
-  c.max_catch_up_ticks = static_cast<int>(s.integer_or("max_catch_up_ticks", base.max_catch_up_ticks, 1, 1'000'000));
-
-  if (!from_preset) c.plant = parse_plant(s.section("plant"), nullptr);
-  else if (const auto p = s.section_if("plant")) c.plant = parse_plant(*p, &base.plant);
+  // Every key written next to a preset replaces that one value of it (sim_section.hpp).
+  sim_keys().read_keys(s, c, from_preset ? Over::preset : Over::defaults);
   check_arx_preset_period(s, preset, c.plant, period_s);
-
-  if (const auto a = s.section_if("actuator")) c.actuator = parse_actuator(*a, base.actuator);
-  if (const auto n = s.section_if("sensor")) c.sensor = parse_sensor(*n, base.sensor);
-  if (s.has("schedule")) c.schedule = parse_schedule(s);
-  else (void)s.sections("schedule");  // known key, for finish()'s list
-  if (s.has("faults")) c.faults = parse_faults(s);
-  else (void)s.sections("faults");
-
-  // The channels the loop sees: required without a preset, whose names the
-  // rest of the profile refers to.
-  if (const auto m = from_preset ? s.section_if("measurement") : std::optional(s.section("measurement"))) {
-    c.measurement = read_input_channel(*m, from_preset ? &base.measurement : nullptr);
-    m->finish();
-  }
-  if (const auto m = from_preset ? s.section_if("command") : std::optional(s.section("command"))) {
-    c.command = read_output_channel(*m, from_preset ? &base.command : nullptr);
-    m->finish();
-  }
-  // The bench's digital channels for the supervisor (e-stop in, watchdog out): optional.
-  if (const auto m = s.section_if("estop")) {
-    const hal::InputChannelConfig base_estop = c.estop.value_or(sim::SimDriver::digital_input("estop"));
-    c.estop = read_input_channel(*m, &base_estop);
-    m->finish();
-  }
-  if (const auto m = s.section_if("watchdog")) {
-    const hal::OutputChannelConfig base_watchdog = c.watchdog.value_or(sim::SimDriver::digital_output("watchdog"));
-    c.watchdog = read_output_channel(*m, &base_watchdog);
-    m->finish();
-  }
-  if (const auto t = s.section_if("actuator_transducer")) c.actuator_transducer = parse_scaling(*t);
-  if (const auto t = s.section_if("sensor_transducer")) c.sensor_transducer = parse_scaling(*t);
   s.finish();
 
   // Cross-field rules (limits in order, schedule parameters that apply to

@@ -13,6 +13,7 @@
 // Without a preset the base is hal/'s struct defaults (an ideal actuator and
 // sensor, no schedule, no faults) and the plant and both channels must be
 // given.
+#include "config/key_table.hpp"
 #include "config/yaml_section.hpp"
 #include "hal/sim/sim_driver.hpp"
 
@@ -23,12 +24,10 @@ namespace cmracd::config {
 // YAML key. period_s: the loop's period, which is the sim's.
 hal::sim::SimDriverConfig parse_sim(const YamlSection& s, double period_s);
 
-// The sim's parts, each reading and finishing its section; `base` gives
-// the value of every key not written (a preset's, or hal's defaults).
-hal::sim::ActuatorModelConfig parse_actuator(const YamlSection& s, const hal::sim::ActuatorModelConfig& base);
-hal::sim::SensorModelConfig parse_sensor(const YamlSection& s, const hal::sim::SensorModelConfig& base);
-// The lists read from the enclosing `sim` section (key "schedule" / "faults").
-std::vector<hal::sim::ScheduleEntry> parse_schedule(const YamlSection& sim);
-std::vector<hal::sim::FaultEvent> parse_faults(const YamlSection& sim);
+// The section's keys (`preset` is read by parse_sim first): for
+// --check-config and the docs tables.
+const KeyTable<hal::sim::SimDriverConfig>& sim_keys();
+const KeyTable<hal::sim::ActuatorModelConfig>& actuator_keys();
+const KeyTable<hal::sim::SensorModelConfig>& sensor_keys();
 
 }  // namespace cmracd::config

@@ -1,7 +1,8 @@
 #include "config/socketcan_section.hpp"
 
+#include <cstdio>
 #include <memory>
-#include <optional>
+#include <string>
 
 #include "config/channel_section.hpp"
 #include "config/hal_field_mapping.hpp"
@@ -12,71 +13,104 @@ namespace sc = hal::socketcan;
 
 namespace {
 
-// The frame: part of a channel. Each key's own range is checked here, with
-// its line; the rules between keys (start_byte + length <= dlc, 11-bit ids
-// without `extended`, overlaps) are hal's, mapped back to the key.
-sc::CanSignal read_frame(const YamlSection& f) {
-  sc::CanSignal s;
-  s.id = static_cast<std::uint32_t>(f.integer("id", 0, 0x1FFFFFFF));
-  s.extended = f.boolean_or("extended", false);
-  s.dlc = static_cast<std::uint8_t>(f.integer_or("dlc", 8, 1, 8));
-  s.start_byte = static_cast<std::uint8_t>(f.integer_or("start_byte", 0, 0, 7));
-  const long length = f.integer("length", 1, 4);
-  if (length == 3) f.fail("length", "must be 1, 2 or 4 bytes, got 3");
-  s.length = static_cast<std::uint8_t>(length);
-  s.endian = f.choice_or("endian", "little", {"little", "big"}) == "little" ? sc::Endian::little : sc::Endian::big;
-  s.is_signed = f.boolean_or("signed", false);
-  const YamlSection c = f.section("counts_to_raw");
-  s.factor = c.number("factor", Range::any());  // != 0: hal's rule, at this key
-  s.offset = c.number_or("offset", 0.0, Range::any());
-  c.finish();
-  f.finish();
-  return s;
-}
-
-template <class List>
-void check_count(const YamlSection& s, const char* key, const List& list, std::size_t max) {
-  if (list.size() > max) s.fail(key, "at most " + std::to_string(max) + " channels, got " + std::to_string(list.size()));
+// A channel of the module: its own keys plus the frame it sits in.
+template <class Channel>
+KeyTable<Channel> can_channel_keys(const KeyTable<decltype(Channel::channel)>& channel) {
+  KeyTable<Channel> t;
+  t.merge(&Channel::channel, channel);
+  t.section("frame", &Channel::frame, can_frame_keys(), Presence::required);
+  return t;
 }
 
 }  // namespace
 
+// Each key's own range is checked here, with its line; the rules between
+// keys (start_byte + length <= dlc, 11-bit ids without `extended`,
+// overlaps) are hal's, mapped back to the key.
+const KeyTable<sc::CanSignal>& can_frame_keys() {
+  using F = sc::CanSignal;
+  static const KeyTable<F> t = [] {
+    KeyTable<F> k;
+    k.integer("id", &F::id, 0, 0x1FFFFFFF, "", "the CAN identifier", Presence::required)
+        .allowed("0–`0x7FF`; with `extended: true` 0–`0x1FFFFFFF` (hex `0x181` or decimal)")
+        .written_as([](const F& f) {  // as a CAN database lists it; 0x181 reads back as the same integer
+          char id[16];
+          std::snprintf(id, sizeof id, "0x%X", static_cast<unsigned>(f.id));
+          return std::string(id);
+        });
+    k.boolean("extended", &F::extended, "a 29-bit identifier (CAN 2.0B)");
+    k.integer("dlc", &F::dlc, 1, 8, "bytes", "the frame's data length; outputs are sent with it")
+        .allowed("1 .. 8; the same for every channel of one frame");
+    k.integer("start_byte", &F::start_byte, 0, 7, "byte", "the value's first byte in the data field")
+        .allowed("0 .. 7; `start_byte + length` ≤ `dlc`");
+    k.integer("length", &F::length, 1, 4, "bytes", "the integer's size", Presence::required)
+        .allowed("1, 2, 4")
+        .rule([](const F& f) { return f.length == 3 ? "must be 1, 2 or 4 bytes, got 3" : ""; });
+    k.choice("endian", &F::endian, {{"little", sc::Endian::little}, {"big", sc::Endian::big}},
+             "byte order: little (Intel, CANopen), big (Motorola)");
+    k.boolean("signed", &F::is_signed, "two's complement");
+    k.custom(
+        "counts_to_raw",
+        [](const YamlSection& s, F& f, Over) {
+          const YamlSection c = s.section("counts_to_raw");
+          f.factor = c.number("factor", Range::any());  // != 0: hal's rule, at this key
+          f.offset = c.number_or("offset", 0.0, Range::any());
+          c.finish();
+        },
+        [](std::ostream& os, const F& f, int indent) {
+          os << std::string(static_cast<std::size_t>(indent), ' ') << "counts_to_raw: {factor: " << f.factor
+             << ", offset: " << f.offset << "}\n";
+        },
+        {{"counts_to_raw.factor", "number", "raw per count", "required", "finite, ≠ 0",
+          "raw = counts · factor + offset"},
+         {"counts_to_raw.offset", "number", "raw", "0", "finite", "raw at 0 counts"}});
+    return k;
+  }();
+  return t;
+}
+
+const KeyTable<sc::SocketCanDriverConfig>& socketcan_keys() {
+  using C = sc::SocketCanDriverConfig;
+  static const KeyTable<C> t = [] {
+    KeyTable<sc::SafeStateBudgetConfig> safe;
+    safe.number("tick_budget_s", &sc::SafeStateBudgetConfig::tick_budget_s, Range::closed(0.0, 0.1), "s",
+                "longest wait of `safe_state()` on the tick (entering FAULT) for a full transmit queue to take "
+                "the safe frame; 0: one try");
+    safe.number("exit_budget_s", &sc::SafeStateBudgetConfig::exit_budget_s, Range::closed(0.0, 10.0), "s",
+                "the same at the end of the run (`deactivate()`); what it cannot deliver is reported as not "
+                "confirmed");
+    KeyTable<sc::ReopenConfig> reopen;
+    reopen.integer("max_attempts", &sc::ReopenConfig::max_attempts, 0, 1000000, "",
+                   "reopen attempts in a row after the link dies (until one carries a frame); 0: never reopen");
+    reopen.number("initial_backoff_s", &sc::ReopenConfig::initial_backoff_s, Range::open_closed(0.0, 3600.0), "s",
+                  "loop time from the link's death to the first attempt; each failure doubles it");
+    // >= initial_backoff_s: hal's rule, reported at this key.
+    reopen.number("max_backoff_s", &sc::ReopenConfig::max_backoff_s, Range::open_closed(0.0, 3600.0), "s",
+                  "the longest wait between attempts")
+        .allowed("[`initial_backoff_s`, 3600]");
+    const KeyTable<sc::SocketCanInputConfig> input = can_channel_keys<sc::SocketCanInputConfig>(input_channel_keys());
+    const KeyTable<sc::SocketCanOutputConfig> output =
+        can_channel_keys<sc::SocketCanOutputConfig>(output_channel_keys());
+    KeyTable<C> k;
+    k.text("interface", &C::interface, "1–15 characters (`IFNAMSIZ`)", "the network interface (`ip link show`)");
+    k.integer("max_frames_per_tick", &C::max_frames_per_tick, 1, 4096, "frames",
+              "receive budget of one `read()`; the rest waits for the next tick");
+    k.section("safe_state", &C::safe_state, safe);
+    k.section("reopen", &C::reopen, reopen);
+    k.list("inputs", &C::inputs, input, hal::kMaxInputChannels, "channels")
+        .allowed("≤ 16, names unique")
+        .about("input channels, each with `frame`: the channels the module sends");
+    k.list("outputs", &C::outputs, output, hal::kMaxOutputChannels, "channels")
+        .allowed("≤ 16, names unique")
+        .about("output channels, each with `frame`: sent every `write()`");
+    return k;
+  }();
+  return t;
+}
+
 sc::SocketCanDriverConfig parse_socketcan(const YamlSection& s) {
   sc::SocketCanDriverConfig c;
-  c.interface = s.text_or("interface", c.interface);
-  c.max_frames_per_tick = static_cast<int>(s.integer_or("max_frames_per_tick", c.max_frames_per_tick, 1, 4096));
-  if (const std::optional<YamlSection> b = s.section_if("safe_state")) {
-    c.safe_state.tick_budget_s = b->number_or("tick_budget_s", c.safe_state.tick_budget_s, Range::closed(0.0, 0.1));
-    c.safe_state.exit_budget_s = b->number_or("exit_budget_s", c.safe_state.exit_budget_s, Range::closed(0.0, 10.0));
-    b->finish();
-  }
-  if (const std::optional<YamlSection> r = s.section_if("reopen")) {
-    c.reopen.max_attempts = static_cast<int>(r->integer_or("max_attempts", c.reopen.max_attempts, 0, 1000000));
-    c.reopen.initial_backoff_s =
-        r->number_or("initial_backoff_s", c.reopen.initial_backoff_s, Range::open_closed(0.0, 3600.0));
-    // >= initial_backoff_s: hal's rule, reported at this key.
-    c.reopen.max_backoff_s = r->number_or("max_backoff_s", c.reopen.max_backoff_s, Range::open_closed(0.0, 3600.0));
-    r->finish();
-  }
-  const std::vector<YamlSection> inputs = s.sections("inputs");
-  const std::vector<YamlSection> outputs = s.sections("outputs");
-  check_count(s, "inputs", inputs, hal::kMaxInputChannels);
-  check_count(s, "outputs", outputs, hal::kMaxOutputChannels);
-  for (const YamlSection& in : inputs) {
-    sc::SocketCanInputConfig input;
-    input.channel = read_input_channel(in, nullptr);
-    input.frame = read_frame(in.section("frame"));
-    in.finish();
-    c.inputs.push_back(input);
-  }
-  for (const YamlSection& out : outputs) {
-    sc::SocketCanOutputConfig output;
-    output.channel = read_output_channel(out, nullptr);
-    output.frame = read_frame(out.section("frame"));
-    out.finish();
-    c.outputs.push_back(output);
-  }
-  s.finish();
+  socketcan_keys().read(s, c);
   hal_detail::with_hal_errors_mapped(s, "socketcan", "the built-in defaults", [&] {
     (void)std::make_unique<sc::SocketCanDriver>(c, [] { return sc::OpenResult{-1, "not opened at configure time"}; });
   });

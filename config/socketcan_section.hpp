@@ -16,6 +16,7 @@
 //                 counts_to_raw: {factor: 0.001, offset: 0}}   # 1 mV per count
 //     outputs:
 //       - {name: valve_cmd_v, scaling: {...}, safe_value: 0, frame: {id: 0x201, ...}}
+#include "config/key_table.hpp"
 #include "config/yaml_section.hpp"
 #include "hal/socketcan/socketcan_driver.hpp"
 
@@ -24,8 +25,12 @@ namespace cmracd::config {
 // Reads and finishes the section, then validates the result with hal's own
 // rules (the driver is constructed once, nothing is opened): a bad CAN
 // layout (id range, bytes beyond the DLC, overlapping outputs) is reported
-// at its YAML key. Throws ConfigError. Written back by hal_to_yaml()
-// (hal_section_writer.cpp).
+// at its YAML key. Throws ConfigError.
 hal::socketcan::SocketCanDriverConfig parse_socketcan(const YamlSection& s);
+
+// The section's keys: parse_socketcan reads them, --check-config writes
+// them back, docs/configuration_hal.md's tables are generated from them.
+const KeyTable<hal::socketcan::SocketCanDriverConfig>& socketcan_keys();
+const KeyTable<hal::socketcan::CanSignal>& can_frame_keys();
 
 }  // namespace cmracd::config

@@ -5,6 +5,7 @@
 #include "config/hal_section.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -508,13 +509,10 @@ TEST(HalSectionErrors, ListSizesAreBounded) {
 
 // Emits the selection, parses the text again: the same structs.
 HalSelection round_trip(const HalSelection& h, double period_s) {
-  YAML::Emitter out;
-  YAML::Node doc;
-  doc["hal"] = hal_to_yaml(h);
-  out << doc;
-  EXPECT_TRUE(out.good()) << out.GetLastError();
-  EXPECT_EQ(std::string(out.c_str()).find("preset"), std::string::npos);  // resolved, not referenced
-  return parse(out.c_str(), period_s);
+  std::ostringstream out;
+  write_hal(out, h);
+  EXPECT_EQ(out.str().find("preset"), std::string::npos);  // resolved, not referenced
+  return parse(out.str(), period_s);
 }
 
 TEST(HalSectionWriter, TheResolvedSectionParsesToTheSameStructs) {

@@ -4,6 +4,7 @@
 // frame, overlapping outputs) names file, line, key path and rule, and the
 // two hardware profiles load, round-trip through --check-config, and keep
 // everything but hal: identical to their sim profiles.
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -267,9 +268,9 @@ TEST(SocketCanSection, SafeStateAndReopenRoundTripThroughCheckConfig) {
                                 "    safe_state: {tick_budget_s: 0.0003, exit_budget_s: 0.125}\n"
                                 "    reopen: {max_attempts: 7, initial_backoff_s: 0.05, max_backoff_s: 1.5}\n");
   const HalSelection h = parse(text);
-  YAML::Node root;
-  root["hal"] = hal_to_yaml(h);
-  const HalSelection again = parse(YAML::Dump(root));
+  std::ostringstream text_again;
+  write_hal(text_again, h);
+  const HalSelection again = parse(text_again.str());
   EXPECT_EQ(again.socketcan.safe_state.tick_budget_s, 0.0003);
   EXPECT_EQ(again.socketcan.safe_state.exit_budget_s, 0.125);
   EXPECT_EQ(again.socketcan.reopen.max_attempts, 7);
