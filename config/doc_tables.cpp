@@ -4,6 +4,7 @@
 
 #include "config/channel_section.hpp"
 #include "config/hal_section.hpp"
+#include "config/identifier_section.hpp"
 #include "config/profile_keys.hpp"
 #include "config/sim_plant_section.hpp"
 #include "config/sim_section.hpp"
@@ -35,6 +36,7 @@ std::vector<DocTable> doc_tables() {
       {"log", markdown_table(log_keys().rows())},
       {"summary", markdown_table(summary_keys().rows())},
       {"supervisor", markdown_table(supervisor_key_rows())},
+      {"controller.identifier", markdown_table(identifier_rows())},
       {"hal.sim", markdown_table(sim_keys().rows(Rows::collapsed))},
       {"hal.sim.plant.arx", markdown_table(plant_kind_rows(hal::sim::PlantKind::arx))},
       {"hal.sim.plant.transfer_function", markdown_table(plant_kind_rows(hal::sim::PlantKind::transfer_function))},

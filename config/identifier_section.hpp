@@ -19,6 +19,9 @@
 // output of --check-config parses back to the same configuration (a
 // structured prior is written out as its matrix).
 #include <ostream>
+#include <vector>
+
+#include "config/key_table.hpp"
 
 #include "ident/plant_identifier.hpp"
 
@@ -39,6 +42,9 @@ template <class Identifier>
 typename Identifier::Config parse_identifier(const YamlSection& controller,
                                              const ident::Vector<Identifier::kParameters>& default_theta0,
                                              bool change_detection_by_default);
+
+// The keys of `identifier:` (second order: its docs table).
+std::vector<KeyRow> identifier_rows();
 
 // The `identifier:` block, indented under `controller:`.
 template <class Identifier>

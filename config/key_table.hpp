@@ -26,6 +26,7 @@
 
 #include "config/exact_numbers.hpp"
 #include "config/quoted_text.hpp"
+#include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
 
 namespace cmracd::config {
@@ -111,6 +112,31 @@ class KeyTable {
     };
     k.write = [=](std::ostream& os, const S& v) { os << list_text(v.*field); };
     k.fallback = [=](const S& v) { return "`" + list_text(v.*field) + "`"; };
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
+  // A fixed-size (Eigen) vector: exactly V::RowsAtCompileTime finite numbers.
+  template <class V>
+  KeyTable& vector(std::string name, V S::*field, std::string unit, std::string meaning,
+                   Presence presence = Presence::optional) {
+    constexpr std::size_t n = static_cast<std::size_t>(V::RowsAtCompileTime);
+    Key k = make(std::move(name), "list of " + std::to_string(n) + " numbers", std::move(unit), std::move(meaning),
+                 presence);
+    k.allowed = "finite";
+    const std::string key = k.name;
+    k.read = [=](const YamlSection& s, S& v, Over over) {
+      if (!needed(presence, over) && !s.has(key)) return (void)s.numbers_if(key, n, n);  // known here
+      const std::vector<double> given = s.numbers(key, n, n);
+      for (std::size_t i = 0; i < n; ++i) (v.*field)(static_cast<Eigen::Index>(i)) = given[i];
+    };
+    k.write = [=](std::ostream& os, const S& v) { os << yaml_list(v.*field); };
+    k.fallback = [=](const S& v) {
+      std::ostringstream os;
+      use_exact_numbers(os);
+      os << "`" << yaml_list(v.*field) << "`";
+      return os.str();
+    };
     keys_.push_back(std::move(k));
     return *this;
   }
