@@ -3,9 +3,11 @@
 #include <stdexcept>
 
 #include "config/channel_section.hpp"
+#include "config/first_order_controller_section.hpp"
 #include "config/hal_section.hpp"
 #include "config/identifier_section.hpp"
 #include "config/profile_keys.hpp"
+#include "config/second_order_controller_section.hpp"
 #include "config/sim_plant_section.hpp"
 #include "config/sim_section.hpp"
 #include "config/socketcan_section.hpp"
@@ -36,7 +38,10 @@ std::vector<DocTable> doc_tables() {
       {"log", markdown_table(log_keys().rows())},
       {"summary", markdown_table(summary_keys().rows())},
       {"supervisor", markdown_table(supervisor_key_rows())},
+      {"controller.robust", markdown_table(robust_keys_second_order<4>().rows())},
+      {"controller.seed", markdown_table(seed_keys_second_order(true).rows())},
       {"controller.identifier", markdown_table(identifier_rows())},
+      {"controller.robust.order_1", markdown_table(robust_keys_first_order<false>().rows())},
       {"hal.sim", markdown_table(sim_keys().rows(Rows::collapsed))},
       {"hal.sim.plant.arx", markdown_table(plant_kind_rows(hal::sim::PlantKind::arx))},
       {"hal.sim.plant.transfer_function", markdown_table(plant_kind_rows(hal::sim::PlantKind::transfer_function))},

@@ -41,13 +41,33 @@ std::string list_text(const Vector& v) {
   return os.str();
 }
 
+}  // namespace
+
+template <bool HasOffset>
+const KeyTable<control::FirstOrderLawConfig<HasOffset>>& robust_keys_first_order() {
+  using L = control::FirstOrderLawConfig<HasOffset>;
+  static const KeyTable<L> t = [] {
+    KeyTable<L> k;
+    add_robust_keys<L, L::kN>(k, 1,
+                             {"normalized direct gain; `gamma` |b_p|max (per unit) < 2 (checked by the law)",
+                              "engineering",
+                              "k in [1e-12, 1e9] (in [-1e9, -1e-12] when sgn(b_m b_p) = -1), others ±1e9", "`none`"});
+    return k;
+  }();
+  return t;
+}
+
+template const KeyTable<control::FirstOrderLawConfig<false>>& robust_keys_first_order<false>();
+template const KeyTable<control::FirstOrderLawConfig<true>>& robust_keys_first_order<true>();
+
+namespace {
+
 // The direct law MRAC-1 and CMRAC-1 share: form, reference model, plant
 // knowledge, scaling, theta0, and the robust: or seed: section.
 // `mods` receives the robust: or seed: section (if given) for the caller to read its own keys from and finish.
 template <bool HasOffset>
 control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double period_s,
                                                   std::optional<YamlSection>& mods) {
-  constexpr int n = control::kFirstOrderParameters<HasOffset>;
   control::FirstOrderLawConfig<HasOffset> law;
   law.form = control::adaptation_form_from_string(c.choice("form", {"robust", "seed"}));
   const ReferenceModelChoice rm = parse_reference_model(c, period_s);
@@ -80,25 +100,16 @@ control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double p
     if (c.has("seed")) c.fail("seed", "the seed: section applies to form: seed only");
     // sgn(k*) = sgn(b_m) sgn(b_p): the side of zero the bounds keep k on.
     const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.gain_sign);
-    bool bounds_given = false;
-    mods = c.section_if("robust");
-    if (const auto& r = mods) {
-      law.gamma = r->number_or("gamma", law.gamma, Range::positive());
-      r->refuse_renamed("law_period_ticks", "robust.adaptation_period_ticks");
-      law.adaptation_period_ticks = static_cast<std::uint32_t>(r->integer_or("adaptation_period_ticks", 1, 1, 100000));
-      bounds_given = parse_bounds<n>(*r, law.bounds);
-      law.leakage = parse_leakage<n>(*r);
-      law.dead_zone = parse_dead_zone(*r);
-      law.saturation = parse_saturation(*r, 1);
-      // r->finish() is left to the caller: CMRAC reads its robust keys from the same section.
-    }
     // Defaults that agree with each other: the law's default bounds keep k > 0,
-    // so with sgn(k*) = -1 they are mirrored; the default theta0 (zeros) is
-    // projected into the bounds (k = 1e-12 by default: a cold start).
-    if (!bounds_given && k_sign < 0.0) {
+    // so with sgn(k*) = -1 they are mirrored (bounds: given replaces both
+    // ends); the default theta0 (zeros) is projected into the bounds (k = 1e-12
+    // by default: a cold start).
+    if (k_sign < 0.0) {
       law.bounds.lower(control::kGain) = -law.bounds.upper(control::kGain);
       law.bounds.upper(control::kGain) = -control::FirstOrderLawConfig<HasOffset>::default_bounds().lower(control::kGain);
     }
+    mods = c.section_if("robust");
+    if (mods) robust_keys_first_order<HasOffset>().read(*mods, law);
     if (!theta0_given) law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
   } else {
     if (c.has("robust")) c.fail("robust", "the robust: section applies to form: robust only");
@@ -131,14 +142,8 @@ void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOff
 template <bool HasOffset>
 void describe_modifications(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
   if (c.form == control::AdaptationForm::robust) {
-    os << "  robust:\n    gamma: " << c.gamma << "\n    adaptation_period_ticks: " << c.adaptation_period_ticks
-       << "\n    bounds: {lower: ";
-    os << yaml_list(c.bounds.lower);
-    os << ", upper: ";
-    os << yaml_list(c.bounds.upper);
-    os << "}\n";
-    describe_leakage_and_dead_zone(os, c.leakage, c.dead_zone);
-    os << "    saturation: " << to_string(c.saturation) << "\n";
+    os << "  robust:\n";
+    robust_keys_first_order<HasOffset>().write(os, c, 4);
   } else {
     os << "  seed: {gamma: " << c.gamma << ", dead_zone: " << c.dead_zone.absolute;
   }

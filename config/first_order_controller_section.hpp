@@ -7,6 +7,7 @@
 // rejects becomes a ConfigError at the controller section.
 #include <ostream>
 
+#include "config/key_table.hpp"
 #include "control/first_order/cmrac.hpp"
 #include "control/first_order/mrac.hpp"
 
@@ -24,6 +25,11 @@ extern template control::FirstOrderLawConfig<false> parse_mrac_first_order<false
 extern template control::FirstOrderLawConfig<true> parse_mrac_first_order<true>(const YamlSection&, double);
 extern template control::CmracFirstOrderConfig<false> parse_cmrac_first_order<false>(const YamlSection&, double);
 extern template control::CmracFirstOrderConfig<true> parse_cmrac_first_order<true>(const YamlSection&, double);
+
+// The keys of `robust:` (into the law's own configuration), for the parser,
+// the resolved profile and the docs.
+template <bool HasOffset>
+const KeyTable<control::FirstOrderLawConfig<HasOffset>>& robust_keys_first_order();
 
 // The key values, as lines of the resolved profile (indented under `controller:`).
 void describe_law(std::ostream& os, const control::FirstOrderLawConfig<false>& c);

@@ -296,6 +296,18 @@ class KeyTable {
     return *this;
   }
 
+  // A key of an earlier vocabulary: refused at its line, naming the key that
+  // replaced it (YamlSection::refuse_renamed). No docs row.
+  KeyTable& renamed(std::string old_key, std::string renamed_to) {
+    Key k = make(old_key, "", "", "", Presence::optional);
+    k.read = [=](const YamlSection& s, S&, Over) { s.refuse_renamed(old_key, renamed_to); };
+    k.write_block = [](std::ostream&, const S&, int) {};
+    k.sub_rows = [](const S&) { return std::vector<KeyRow>{}; };
+    k.merged = true;
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
   // The last key: written only when `pred` holds (e.g. it names a channel).
   KeyTable& written_if(std::function<bool(const S&)> pred) {
     keys_.back().is_set = std::move(pred);

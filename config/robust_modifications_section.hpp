@@ -6,14 +6,18 @@
 //
 //   leakage: {kind: sigma, rate: 1.0e-4, prior: [...]}   # kind none: no other keys
 //   dead_zone: {absolute: 0.01, normalized: 0}
+#include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "config/key_table.hpp"
 #include "config/yaml_list.hpp"
 #include "config/yaml_section.hpp"
 #include "control/common/plant_knowledge.hpp"
 #include "control/common/robust_modifications.hpp"
+#include "control/second_order/robust_law.hpp"
 
 namespace cmracd::config {
 
@@ -24,6 +28,25 @@ inline const char* to_string(control::LeakageKind k) {
     case control::LeakageKind::e_modification: return "e_modification";
   }
   return "?";
+}
+
+inline std::vector<std::pair<std::string, control::LeakageKind>> leakage_kinds() {
+  return {{"none", control::LeakageKind::none},
+          {"sigma", control::LeakageKind::sigma},
+          {"e_modification", control::LeakageKind::e_modification}};
+}
+
+// The value of the word `key` among `options` (required, or absent: nullopt).
+template <class E>
+std::optional<E> choose(const YamlSection& s, const std::string& key, const std::vector<std::pair<std::string, E>>& options,
+                        Presence presence) {
+  if (presence != Presence::required && !s.has(key)) return std::nullopt;
+  std::vector<std::string> words;
+  for (const auto& o : options) words.push_back(o.first);
+  const std::string w = s.choice(key, words);
+  for (const auto& o : options)
+    if (o.first == w) return o.second;
+  return std::nullopt;
 }
 
 // `plant.gain_sign` (default +1); the earlier spelling b_sign is refused.
@@ -45,19 +68,6 @@ inline const char* to_string(control::SaturationHandling s) {
   return "?";
 }
 
-// `robust.saturation` (default freeze). freeze_unless_sign_certain is derived
-// for the first order only, so the second order does not offer it.
-inline control::SaturationHandling parse_saturation(const YamlSection& robust, int order) {
-  robust.refuse_renamed("freeze_on_saturation", "robust.saturation (freeze | adapt)");
-  const std::vector<std::string> choices =
-      order == 1 ? std::vector<std::string>{"freeze", "freeze_unless_sign_certain", "adapt"}
-                 : std::vector<std::string>{"freeze", "adapt"};
-  const std::string s = robust.choice_or("saturation", "freeze", choices);
-  return s == "adapt"    ? control::SaturationHandling::adapt
-         : s == "freeze" ? control::SaturationHandling::freeze
-                         : control::SaturationHandling::freeze_unless_sign_certain;
-}
-
 // `scaling: {output_min, output_max, input_min, input_max}` (required by the
 // robust forms). Its rules (max > min; minima 0 without an offset) are the
 // laws' own (control::check_scaling_rules), reported at their key by check_law.
@@ -77,57 +87,103 @@ inline void describe_scaling(std::ostream& os, const control::SignalScaling& sc)
      << ", input_min: " << sc.input.min << ", input_max: " << sc.input.max << "}\n";
 }
 
-// `robust.bounds: {lower: [...], upper: [...]}` of N numbers each, into `box`;
-// false (box untouched) when absent. Its rules are the laws' (control::check_bounds_rules).
+// `robust.bounds: {lower: [...], upper: [...]}`, both given. Their rules are
+// the laws' (control::check_bounds_rules, reported at the key by check_law).
 template <int N>
-bool parse_bounds(const YamlSection& robust, control::ParameterBox<N>& box) {
-  const auto b = robust.section_if("bounds");
-  if (!b) return false;
-  for (const char* key : {"lower", "upper"}) {
-    const std::vector<double> v = b->numbers(key, N, N);
-    for (int i = 0; i < N; ++i) (key[0] == 'l' ? box.lower : box.upper)(i) = v[static_cast<std::size_t>(i)];
-  }
-  b->finish();
-  return true;
+KeyTable<control::ParameterBox<N>> bounds_keys(const std::string& units, const std::string& default_box) {
+  using B = control::ParameterBox<N>;
+  KeyTable<B> k;
+  k.vector("lower", &B::lower, units, "projection box of theta: lower ends", Presence::required)
+      .allowed("finite; both given; lower ≤ upper; k's bound excludes zero on sgn(k*)'s side")
+      .default_is(default_box);
+  k.vector("upper", &B::upper, units, "projection box of theta: upper ends", Presence::required)
+      .default_is("(with `lower`)");
+  return k;
 }
 
-// `robust` is the robust: section; the defaults (no leakage) when `leakage` is absent.
-template <int N>
-control::Leakage<N> parse_leakage(const YamlSection& robust) {
-  control::Leakage<N> leakage;
-  const auto l = robust.section_if("leakage");
-  if (!l) return leakage;
-  const std::string kind = l->choice("kind", {"none", "sigma", "e_modification"});
-  leakage.kind = kind == "sigma"            ? control::LeakageKind::sigma
-                 : kind == "e_modification" ? control::LeakageKind::e_modification
-                                            : control::LeakageKind::none;
-  // rate and prior mean nothing without leakage: with kind none they are unknown keys.
-  if (leakage.kind != control::LeakageKind::none) {
-    leakage.rate = l->number("rate", Range::open(0.0, 1.0));
-    if (const auto prior = l->numbers_if("prior", N, N))
-      for (int i = 0; i < N; ++i) leakage.prior(i) = (*prior)[static_cast<std::size_t>(i)];
-  }
-  l->finish();
-  return leakage;
+// What the docs say of the robust keys where the orders differ.
+struct RobustKeyDocs {
+  std::string gamma_meaning;
+  std::string units;            // of theta: "form units" (order 2), "engineering" (order 1)
+  std::string default_box;      // robust.bounds absent
+  std::string leakage_default;  // robust.leakage absent
+};
+
+// `leakage: {kind: sigma, rate: 1.0e-4, prior: [...]}`; with kind none no
+// other key. Order 2 (which has `leakage_towards_start`) leaks towards its
+// initial theta unless a prior is given.
+template <class S, int N>
+void add_leakage_key(KeyTable<S>& k, const std::string& default_text, const std::string& units) {
+  constexpr bool has_start = requires(S s) { s.leakage_towards_start; };
+  k.custom(
+      "leakage",
+      [](const YamlSection& s, S& v, Over) {
+        const auto l = s.section_if("leakage");
+        if (!l) return;
+        control::Leakage<N> leakage;
+        leakage.kind = *choose(*l, "kind", leakage_kinds(), Presence::required);
+        // rate and prior mean nothing without leakage: with kind none they are unknown keys.
+        if (leakage.kind != control::LeakageKind::none) {
+          leakage.rate = l->number("rate", Range::open(0.0, 1.0));
+          if (const auto prior = l->numbers_if("prior", N, N))
+            for (int i = 0; i < N; ++i) leakage.prior(i) = (*prior)[static_cast<std::size_t>(i)];
+        }
+        l->finish();
+        v.leakage = leakage;
+        if constexpr (has_start) v.leakage_towards_start = !l->has("prior");
+      },
+      [](std::ostream& os, const S& v, int indent) {
+        os << std::string(static_cast<std::size_t>(indent), ' ') << "leakage: {kind: " << to_string(v.leakage.kind);
+        if (v.leakage.kind != control::LeakageKind::none) {
+          os << ", rate: " << v.leakage.rate;
+          bool prior = true;
+          if constexpr (has_start) prior = !v.leakage_towards_start;  // a prior at the start is written as none
+          if (prior) os << ", prior: " << yaml_list(v.leakage.prior);
+        }
+        os << "}\n";
+      },
+      {{"leakage.kind", "word", "—", default_text, "`none`, `sigma`, `e_modification`",
+        "leakage towards `prior` (`docs/control_second_order.md` §4 \"Leakage\")"},
+       {"leakage.rate", "number", "per update", "required unless `none`", "in (0, 1)",
+        "sigma, or nu of the e-modification (-nu |eps|/m (theta - prior))"},
+       {"leakage.prior", "list of " + std::to_string(N) + " numbers", units,
+        has_start ? "the initial theta (`theta0`, or the certainty-equivalence theta with `start_at_certainty_equivalence`)"
+                  : "zeros",
+        "finite", "the theta leaked towards; given, it is used as it is"}});
 }
 
-inline control::DeadZone parse_dead_zone(const YamlSection& robust) {
-  control::DeadZone dz;
-  if (const auto d = robust.section_if("dead_zone")) {
-    dz.absolute = d->number_or("absolute", 0.0, Range::non_negative());
-    dz.normalized = d->number_or("normalized", 0.0, Range::non_negative());
-    d->finish();
-  }
-  return dz;
+inline KeyTable<control::DeadZone> dead_zone_keys() {
+  KeyTable<control::DeadZone> k;
+  k.number("absolute", &control::DeadZone::absolute, Range::non_negative(), "form units of y",
+           "no direct step while |eps| ≤ absolute (CMRAC's indirect step still runs)")
+      .default_means("off");
+  k.number("normalized", &control::DeadZone::normalized, Range::non_negative(), "",
+           "no direct step while |eps| / m ≤ normalized")
+      .default_means("off");
+  return k;
 }
 
-// "    leakage: {...}\n    dead_zone: {...}\n", indented under `robust:`.
-template <int N>
-void describe_leakage_and_dead_zone(std::ostream& os, const control::Leakage<N>& l, const control::DeadZone& dz) {
-  os << "    leakage: {kind: " << to_string(l.kind);
-  if (l.kind != control::LeakageKind::none)
-    os << ", rate: " << l.rate << ", prior: " << yaml_list(l.prior);
-  os << "}\n    dead_zone: {absolute: " << dz.absolute << ", normalized: " << dz.normalized << "}\n";
+// The keys of `controller.robust:` both orders share, into S (order 2's
+// RobustLawConfig, order 1's FirstOrderLawConfig): gamma, the adaptation
+// period, the projection box, leakage, dead zone and saturation handling.
+// `order` picks the saturation choices (freeze_unless_sign_certain is derived
+// for the first order only) and the renamed keys of each order.
+template <class S, int N>
+void add_robust_keys(KeyTable<S>& k, int order, const RobustKeyDocs& docs) {
+  k.number("gamma", &S::gamma, Range::positive(), "per update", docs.gamma_meaning);
+  k.renamed(order == 1 ? "law_period_ticks" : "adaptation_decimation", "robust.adaptation_period_ticks");
+  k.integer("adaptation_period_ticks", &S::adaptation_period_ticks, 1, control::kMaxAdaptationPeriodTicks, "ticks",
+            "adapt once every M ticks on block averages (against sensor noise)");
+  k.section("bounds", &S::bounds, bounds_keys<N>(docs.units, docs.default_box));
+  add_leakage_key<S, N>(k, docs.leakage_default, docs.units);
+  k.section("dead_zone", &S::dead_zone, dead_zone_keys());
+  k.renamed("freeze_on_saturation", "robust.saturation (freeze | adapt)");
+  using H = control::SaturationHandling;
+  std::vector<std::pair<std::string, H>> choices = {{"freeze", H::freeze}, {"adapt", H::adapt}};
+  if (order == 1) choices.insert(choices.begin() + 1, {"freeze_unless_sign_certain", H::freeze_unless_sign_certain});
+  k.choice("saturation", &S::saturation, choices,
+           "`freeze`: hold the direct step on blocks where the actuator was limited; the identifier and CMRAC's "
+           "indirect step go on");
 }
 
 }  // namespace cmracd::config

@@ -81,6 +81,48 @@ void apply(const Common<N>& common, LawConfig& m) {
   if (common.theta0) m.theta0 = *common.theta0;
 }
 
+}  // namespace
+
+template <int N>
+const KeyTable<control::RobustLawConfig<N>>& robust_keys_second_order() {
+  using R = control::RobustLawConfig<N>;
+  static const KeyTable<R> t = [] {
+    KeyTable<R> k;
+    add_robust_keys<R, N>(k, 2,
+                          {"direct adaptation gain; `gamma * rho_max` < 2", "form units",
+                           "k in [1e-9, 1e9] (in [-1e9, -1e-9] when sgn(k_m k_p) = -1), others ±1e9",
+                           "`e_modification`, rate 0.01, towards the start (absent `leakage:`; `kind: none` turns it "
+                           "off)"});
+    // rho_min <= rho_max, gamma * rho_max < 2 and the bounds' rules are the law's (check_law).
+    k.number("rho_min", &R::rho_min, Range::positive(), "per unit",
+             "lower bound on |rho| = |k_p / k_m| (projection and the stability check)")
+        .allowed("> 0, ≤ `rho_max`");
+    k.number("rho_max", &R::rho_max, Range::positive(), "per unit", "upper bound on |rho|");
+    return k;
+  }();
+  return t;
+}
+
+const KeyTable<control::SeedLawConfig>& seed_keys_second_order(bool cmrac) {
+  using S = control::SeedLawConfig;
+  const auto make = [](bool with_couple) {
+    KeyTable<S> k;
+    k.number("gamma", &S::gamma, Range::positive(), "per tick", "the thesis's gamma (eq. 2.10-2.13, 2.40-2.43)");
+    k.number("dead_zone", &S::dead_zone, Range::non_negative(), "y (engineering)", "Delta of eq. 2.52 on |e_c|")
+        .default_means("off");
+    if (with_couple)
+      k.number("gamma_couple", &S::gamma_couple, Range::non_negative(), "",
+               "coupling of e_cl into the identifier (eq. 2.36-2.39); `cmrac` only")
+          .default_means("off");
+    return k;
+  };
+  static const KeyTable<S> mrac = make(false);
+  static const KeyTable<S> cmrac_keys = make(true);
+  return cmrac ? cmrac_keys : mrac;
+}
+
+namespace {
+
 // k_sign = sgn(k*) = sgn(k_m) sgn(k_p): the side of zero the bounds must keep k on.
 template <int N>
 control::RobustLawConfig<N> parse_robust(const YamlSection& c, double k_sign) {
@@ -90,36 +132,13 @@ control::RobustLawConfig<N> parse_robust(const YamlSection& c, double k_sign) {
     r.bounds.lower(control::kThetaK) = -r.bounds.upper(control::kThetaK);
     r.bounds.upper(control::kThetaK) = -control::default_second_order_box<N>().lower(control::kThetaK);
   }
-  const auto s = c.section_if("robust");
-  if (!s) return r;
-  r.gamma = s->number_or("gamma", r.gamma, Range::positive());
-  r.rho_min = s->number_or("rho_min", r.rho_min, Range::positive());
-  r.rho_max = s->number_or("rho_max", r.rho_max, Range::positive());
-  // rho_min <= rho_max, gamma * rho_max < 2 and the bounds' rules are the law's (check_law).
-  parse_bounds<N>(*s, r.bounds);
-  s->refuse_renamed("adaptation_decimation", "robust.adaptation_period_ticks");
-  r.adaptation_period_ticks = static_cast<int>(
-      s->integer_or("adaptation_period_ticks", 1, 1, control::kMaxAdaptationPeriodTicks));
-  // Absent: the law's default (e-modification towards the start). Given without a
-  // prior: towards the start as well; a given prior is used as it is.
-  if (s->has("leakage")) {
-    r.leakage = parse_leakage<N>(*s);
-    r.leakage_towards_start = !s->section("leakage").has("prior");
-  }
-  r.dead_zone = parse_dead_zone(*s);
-  r.saturation = parse_saturation(*s, 2);
-  s->finish();
+  if (const auto s = c.section_if("robust")) robust_keys_second_order<N>().read(*s, r);
   return r;
 }
 
 control::SeedLawConfig parse_seed(const YamlSection& c, bool cmrac) {
   control::SeedLawConfig seed;
-  const auto s = c.section_if("seed");
-  if (!s) return seed;
-  seed.gamma = s->number_or("gamma", seed.gamma, Range::positive());
-  seed.dead_zone = s->number_or("dead_zone", 0.0, Range::non_negative());
-  if (cmrac) seed.gamma_couple = s->number_or("gamma_couple", 0.0, Range::non_negative());
-  s->finish();
+  if (const auto s = c.section_if("seed")) seed_keys_second_order(cmrac).read(*s, seed);
   return seed;
 }
 
@@ -135,24 +154,13 @@ void describe_common(std::ostream& os, control::AdaptationForm form, const contr
 
 template <int N>
 void describe_robust(std::ostream& os, const control::RobustLawConfig<N>& r) {
-  os << "  robust:\n    gamma: " << r.gamma << "\n    rho_min: " << r.rho_min << "\n    rho_max: " << r.rho_max
-     << "\n    bounds: {lower: " << yaml_list(r.bounds.lower)
-     << ", upper: " << yaml_list(r.bounds.upper) << "}\n    adaptation_period_ticks: "
-     << r.adaptation_period_ticks << "\n";
-  // As describe_leakage_and_dead_zone, but a prior at the start is written as no prior.
-  os << "    leakage: {kind: " << to_string(r.leakage.kind);
-  if (r.leakage.kind != control::LeakageKind::none) {
-    os << ", rate: " << r.leakage.rate;
-    if (!r.leakage_towards_start) os << ", prior: " << yaml_list(r.leakage.prior);
-  }
-  os << "}\n    dead_zone: {absolute: " << r.dead_zone.absolute << ", normalized: " << r.dead_zone.normalized << "}\n";
-  os << "    saturation: " << to_string(r.saturation) << "\n";
+  os << "  robust:\n";
+  robust_keys_second_order<N>().write(os, r, 4);
 }
 
 void describe_seed(std::ostream& os, const control::SeedLawConfig& s, bool cmrac) {
-  os << "  seed: {gamma: " << s.gamma << ", dead_zone: " << s.dead_zone;
-  if (cmrac) os << ", gamma_couple: " << s.gamma_couple;  // parse_seed reads it for CMRAC only
-  os << "}\n";
+  os << "  seed:\n";
+  seed_keys_second_order(cmrac).write(os, s, 4);
 }
 
 }  // namespace
@@ -236,6 +244,8 @@ void describe_cmrac(std::ostream& os, const control::CmracSecondOrderConfig<HasO
 
 }  // namespace
 
+template const KeyTable<control::RobustLawConfig<4>>& robust_keys_second_order<4>();
+template const KeyTable<control::RobustLawConfig<5>>& robust_keys_second_order<5>();
 template control::MracSecondOrderConfig<false> parse_mrac_second_order<false>(const YamlSection&, double);
 template control::MracSecondOrderConfig<true> parse_mrac_second_order<true>(const YamlSection&, double);
 template control::CmracSecondOrderConfig<false> parse_cmrac_second_order<false>(const YamlSection&, double);

@@ -6,6 +6,7 @@
 // rule it rejects becomes a ConfigError at the controller section.
 #include <ostream>
 
+#include "config/key_table.hpp"
 #include "control/second_order/cmrac.hpp"
 #include "control/second_order/mrac.hpp"
 
@@ -19,6 +20,12 @@ template <bool HasOffset>
 control::MracSecondOrderConfig<HasOffset> parse_mrac_second_order(const YamlSection& controller, double period_s);
 template <bool HasOffset>
 control::CmracSecondOrderConfig<HasOffset> parse_cmrac_second_order(const YamlSection& controller, double period_s);
+
+// The keys of `robust:` (N = 4, 5 with offset) and `seed:` (gamma_couple
+// with cmrac only), for the parser, the resolved profile and the docs.
+template <int N>
+const KeyTable<control::RobustLawConfig<N>>& robust_keys_second_order();
+const KeyTable<control::SeedLawConfig>& seed_keys_second_order(bool cmrac);
 
 // The key values, as lines of the resolved profile (indented under `controller:`).
 void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>& c);
