@@ -29,15 +29,30 @@ std::vector<KeyRow> rows_below(std::vector<KeyRow> rows, const std::string& pref
     }
   return out;
 }
+// The rows of `a` whose key `b` has not (or, with `shared`, has).
+std::vector<KeyRow> rows_by_key(const std::vector<KeyRow>& a, const std::vector<KeyRow>& b, bool shared) {
+  std::vector<KeyRow> out;
+  for (const KeyRow& r : a) {
+    bool in_b = false;
+    for (const KeyRow& other : b) in_b = in_b || other.key == r.key;
+    if (in_b == shared) out.push_back(r);
+  }
+  return out;
+}
 }  // namespace
 
 std::vector<DocTable> doc_tables() {
+  const std::vector<KeyRow> mrac2 = second_order_rows(false);
+  const std::vector<KeyRow> cmrac2 = second_order_rows(true);
   return {
       {"loop", markdown_table(loop_keys().rows())},
       {"output", markdown_table(output_keys().rows())},
       {"log", markdown_table(log_keys().rows())},
       {"summary", markdown_table(summary_keys().rows())},
       {"supervisor", markdown_table(supervisor_key_rows())},
+      {"controller.second_order", markdown_table(rows_by_key(mrac2, cmrac2, true))},
+      {"controller.second_order.mrac", markdown_table(rows_by_key(mrac2, cmrac2, false))},
+      {"controller.second_order.cmrac", markdown_table(rows_by_key(cmrac2, mrac2, false))},
       {"controller.robust", markdown_table(robust_keys_second_order<4>().rows())},
       {"controller.seed", markdown_table(seed_keys_second_order(true).rows())},
       {"controller.identifier", markdown_table(identifier_rows())},

@@ -35,26 +35,6 @@ bool starts_with(const std::string& s, const std::string& prefix) { return s.rfi
 
 }  // namespace
 
-double bound_or(const YamlSection& s, const std::string& key, double fallback, const Range& rule, double unbounded) {
-  if (!s.has(key)) return s.number_or(key, fallback, rule);
-  bool is_word = false;
-  try {
-    is_word = s.text(key) == kUnbounded;
-  } catch (const ConfigError&) {
-    // Not a scalar: number() below says what is wrong.
-  }
-  if (is_word) return unbounded;
-  try {
-    return s.number(key, rule);
-  } catch (const ConfigError& e) {
-    throw ConfigError(e.file(), e.line(), e.key_path(), e.rule() + " (or none: no limit)");
-  }
-}
-
-double number_from(const YamlSection& s, const std::string& key, std::optional<double> fallback, const Range& rule) {
-  return fallback ? s.number_or(key, *fallback, rule) : s.number(key, rule);
-}
-
 int key_line(const YamlSection& s, const std::string& key) {
   // YamlSection keeps lines private; its own error for the key carries it.
   try {

@@ -18,17 +18,6 @@
 
 namespace cmracd::config::hal_detail {
 
-// The word that lifts a limit (rate limit, travel and clipping limits):
-// Range refuses infinities, and `.inf` reads badly in a bench profile.
-inline constexpr const char* kUnbounded = "none";
-
-// `key` as a number checked by `rule`, or the word `none`, which yields
-// `unbounded` (+-inf). Absent: `fallback`.
-double bound_or(const YamlSection& s, const std::string& key, double fallback, const Range& rule, double unbounded);
-
-// `key` as a number; required when `fallback` is empty (no preset gives it).
-double number_from(const YamlSection& s, const std::string& key, std::optional<double> fallback, const Range& rule);
-
 // The 1-based line of `key` in `s` (of `s` itself when absent).
 int key_line(const YamlSection& s, const std::string& key);
 

@@ -308,6 +308,20 @@ class KeyTable {
     return *this;
   }
 
+  // A key that does not belong here, refused at its line with `rule` (why,
+  // and what to write instead). No docs row.
+  KeyTable& refused(std::string key, std::string rule) {
+    Key k = make(key, "", "", "", Presence::optional);
+    k.read = [=](const YamlSection& s, S&, Over) {
+      if (s.has(key)) s.fail(key, rule);
+    };
+    k.write_block = [](std::ostream&, const S&, int) {};
+    k.sub_rows = [](const S&) { return std::vector<KeyRow>{}; };
+    k.merged = true;
+    keys_.push_back(std::move(k));
+    return *this;
+  }
+
   // The last key: written only when `pred` holds (e.g. it names a channel).
   KeyTable& written_if(std::function<bool(const S&)> pred) {
     keys_.back().is_set = std::move(pred);

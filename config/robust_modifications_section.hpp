@@ -68,6 +68,40 @@ inline const char* to_string(control::SaturationHandling s) {
   return "?";
 }
 
+// `plant.gain_sign` (default +1) in either order's plant: mapping; the
+// earlier spelling b_sign is refused.
+inline void add_gain_sign_key(KeyTable<control::PlantKnowledge>& k, const std::string& meaning) {
+  k.renamed("b_sign", "plant.gain_sign");
+  k.integer("gain_sign", &control::PlantKnowledge::gain_sign, -1, 1, "", meaning)
+      .allowed("`1`, `-1`")
+      .rule([](const control::PlantKnowledge& p) {
+        return p.gain_sign != 0 ? std::string()
+                                : "must be +1 or -1 (the known sign of the plant's high-frequency gain: b_p of seed "
+                                  "eq. 2.4, k_p of eq. 2.27)";
+      });
+}
+
+// `scaling: {output_min, output_max, input_min, input_max}` (required by the
+// robust forms), both orders. Its rules (max > min; minima 0 without an
+// offset) are the laws' own (control::check_scaling_rules), reported at
+// their key by check_law.
+inline KeyTable<control::SignalScaling> scaling_keys() {
+  const auto range = [](const std::string& signal, const std::string& unit, const std::string& of) {
+    KeyTable<control::LinearRange> r;
+    r.number(signal + "_min", &control::LinearRange::min, Range::any(), unit, "low end of the range of " + of + " (`robust` only)",
+             Presence::required)
+        .allowed("finite; 0 with `offset: false`");
+    r.number(signal + "_max", &control::LinearRange::max, Range::any(), unit, "high end of the range of " + of + " (`robust` only)",
+             Presence::required)
+        .allowed("finite, > `" + signal + "_min`");
+    return r;
+  };
+  KeyTable<control::SignalScaling> k;
+  k.merge(&control::SignalScaling::output, range("output", "y (Nm, °C)", "y, r, y_m"));
+  k.merge(&control::SignalScaling::input, range("input", "u (V)", "u"));
+  return k;
+}
+
 // `scaling: {output_min, output_max, input_min, input_max}` (required by the
 // robust forms). Its rules (max > min; minima 0 without an offset) are the
 // laws' own (control::check_scaling_rules), reported at their key by check_law.

@@ -1,13 +1,11 @@
 // `controller: {type: mrac | cmrac, order: 2, ...}`: the second-order adaptive laws.
-// Keys and ranges: docs/configuration_controller.md.
+// Keys and ranges: docs/configuration_controller.md (tables generated from here).
 #include "config/second_order_controller_section.hpp"
 
-#include <optional>
-#include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
-#include "config/exact_numbers.hpp"
 #include "config/identifier_section.hpp"
 #include "config/law_check.hpp"
 #include "config/reference_model_section.hpp"
@@ -19,66 +17,183 @@ namespace cmracd::config {
 
 namespace {
 
-// N = 4: [k, theta1, theta2, theta0], ARX [-a_p1, -a_p2, k_p, k_p b_p0];
-// N = 5 with `offset: true`: d and the ARX constant c appended.
-template <int N>
-using Vec = ident::Vector<N>;
+const Range kZeroToTwo{0.0, 2.0, true, true};         // (0, 2)
+const Range kZeroToTwoClosed{0.0, 2.0, false, true};  // [0, 2)
 
-template <int N>
-Vec<N> to_vector(const std::vector<double>& v) {
-  Vec<N> out;
-  for (int i = 0; i < N; ++i) out(i) = v[static_cast<std::size_t>(i)];
-  return out;
+template <class C>
+constexpr bool kIsCmrac = requires(C c) { c.identifier; };
+
+template <class C>
+bool robust(const C& c) {
+  return c.form == control::AdaptationForm::robust;
 }
 
-template <int N>
-Vec<N> vector_n(const YamlSection& s, const std::string& key) {
-  return to_vector<N>(s.numbers(key, N, N));
+// sgn(k*) = sgn(k_m) sgn(k_p): the side of zero k (theta0's, rho0, the bounds) starts on.
+template <class C>
+double k_sign(const C& c) {
+  return control::rho_sign(c.reference_model, c.plant.gain_sign);
 }
 
-const Range kZeroToTwo{0.0, 2.0, true, true};           // (0, 2)
-const Range kZeroToTwoClosed{0.0, 2.0, false, true};    // [0, 2)
+// Keys MRAC-2 and CMRAC-2 share: form, reference model, sign, scaling, theta0.
+// The reference model is read by parse_second_order first (it needs the
+// loop period); the table writes it back and documents it.
+template <class C>
+void add_head_keys(KeyTable<C>& k) {
+  constexpr int n = C::kParameters;
+  k.choice("form", &C::form, {{"robust", control::AdaptationForm::robust}, {"seed", control::AdaptationForm::seed}},
+           "robust (per unit, normalized laws with projection etc.) or the thesis's equations", Presence::required);
+  k.custom(  // read by parse_controller (it picks the law), written by describe_second_order
+      "offset", [](const YamlSection&, C&, Over) {}, [](std::ostream&, const C&, int) {},
+      {{"offset", "boolean", "—", "false", "",
+        "`HasOffset`, as in order 1: the constant d in the law (theta = `[k, theta1, theta2, theta0, d]`) and c in "
+        "the ARX model (`[-a_p1, -a_p2, k_p, k_p b_p0, c]`): every vector has 5 elements"}});
+  k.custom(
+      "reference_model", [](const YamlSection&, C&, Over) {},
+      [](std::ostream& os, const C& c, int) { describe_reference_model(os, c.reference_model); },
+      {{"reference_model", "mapping", "—", "required", "order 2 (below)", "W_m of eq. 2.8"}});
+  k.renamed("k_p_sign", "plant.gain_sign");
+  KeyTable<control::PlantKnowledge> plant;
+  add_gain_sign_key(plant, "the known sign of the plant's high-frequency gain k_p (the same key as the first order's)");
+  for (const char* key : {"gain_abs_min", "gain_abs_max"})
+    plant.refused(key, "applies to the first order; the second order bounds its gain relative to the model's: "
+                       "robust.rho_min, robust.rho_max");
+  k.section("plant", &C::plant, plant);
+  k.section("scaling", &C::scaling, scaling_keys(), Presence::required).applies_if(robust<C>);
+  k.custom(
+      "theta0",
+      [](const YamlSection& s, C& c, Over) {
+        // The default (u = r, k = 1) on the side of zero sgn(k*) puts k: u = -r when it is -1.
+        if (!s.has("theta0") && robust(c)) c.theta0(control::kThetaK) = k_sign(c);
+        if (const auto t = s.numbers_if("theta0", n, n))
+          for (int i = 0; i < n; ++i) c.theta0(i) = (*t)[static_cast<std::size_t>(i)];
+      },
+      [](std::ostream& os, const C& c, int indent) {
+        os << std::string(static_cast<std::size_t>(indent), ' ') << "theta0: " << yaml_list(c.theta0) << "\n";
+      },
+      {{"theta0", "list of " + std::to_string(n) + " numbers", "form units",
+        "`[1, 0, 0, 0]` (u = r); with `robust` and sgn(k_m k_p) = -1, `[-1, 0, 0, 0]`", "finite",
+        "initial `[k, theta1, theta2, theta0 (, d)]`; CMRAC ignores it with `start_at_certainty_equivalence`"}});
+}
 
-// What MRAC-2 and CMRAC-2 share: form, reference model, sign, scaling, theta0.
-template <int N>
-struct Common {
-  control::AdaptationForm form = control::AdaptationForm::robust;
-  control::SecondOrderReferenceModel model{};
-  control::PlantKnowledge plant{};
-  control::SignalScaling scaling{};
-  std::optional<Vec<N>> theta0;
-};
+// robust: (its own table) and seed:, each only in its form.
+template <class C>
+void add_form_sections(KeyTable<C>& k) {
+  constexpr int n = C::kParameters;
+  k.custom(
+       "robust",
+       [](const YamlSection& s, C& c, Over) {
+         // The law's default bounds keep k > 0; with sgn(k*) = -1 the default is its mirror image.
+         if (k_sign(c) < 0.0) {
+           c.robust.bounds.lower(control::kThetaK) = -c.robust.bounds.upper(control::kThetaK);
+           c.robust.bounds.upper(control::kThetaK) = -control::default_second_order_box<n>().lower(control::kThetaK);
+         }
+         if (const auto r = s.section_if("robust")) robust_keys_second_order<n>().read(*r, c.robust);
+       },
+       [](std::ostream& os, const C& c, int indent) {
+         os << std::string(static_cast<std::size_t>(indent), ' ') << "robust:\n";
+         robust_keys_second_order<n>().write(os, c.robust, indent + 2);
+       },
+       {{"robust", "mapping", "—", "defaults below", "`form: robust` only", "the robust law"}})
+      .applies_if(robust<C>);
+  k.custom(
+       "seed",
+       [](const YamlSection& s, C& c, Over) {
+         if (const auto r = s.section_if("seed")) seed_keys_second_order(kIsCmrac<C>).read(*r, c.seed);
+       },
+       [](std::ostream& os, const C& c, int indent) {
+         os << std::string(static_cast<std::size_t>(indent), ' ') << "seed:\n";
+         seed_keys_second_order(kIsCmrac<C>).write(os, c.seed, indent + 2);
+       },
+       {{"seed", "mapping", "—", "defaults below", "`form: seed` only", "the seed law"}})
+      .applies_if([](const C& c) { return !robust(c); });
+}
 
-template <int N>
-Common<N> parse_common(const YamlSection& c, double period_s) {
-  Common<N> out;
-  out.form = control::adaptation_form_from_string(c.choice("form", {"robust", "seed"}));
+template <bool HasOffset>
+const KeyTable<control::MracSecondOrderConfig<HasOffset>>& mrac_keys() {
+  using C = control::MracSecondOrderConfig<HasOffset>;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    add_head_keys(k);
+    add_form_sections(k);
+    k.number("gamma_rho", &C::gamma_rho, kZeroToTwoClosed, "per update", "gain of rho^ (0 holds `rho0`)")
+        .applies_if(robust<C>);
+    k.custom(
+         "rho0",
+         [](const YamlSection& s, C& c, Over) {
+           // The default rho^(0) (1) on the sign's side, like theta0's k.
+           c.rho0 = s.number_or("rho0", k_sign(c) * c.rho0, Range::any());
+         },
+         [](std::ostream& os, const C& c, int indent) {
+           os << std::string(static_cast<std::size_t>(indent), ' ') << "rho0: " << c.rho0 << "\n";
+         },
+         {{"rho0", "number", "per unit", "sgn(k_p / k_m) · 1",
+           "in sgn(k_p / k_m) · [`rho_min`, `rho_max`] (checked by the law)", "initial rho^ = k_p / k_m"}})
+        .applies_if(robust<C>);
+    return k;
+  }();
+  return t;
+}
+
+template <bool HasOffset>
+const KeyTable<control::CmracSecondOrderConfig<HasOffset>>& cmrac_keys() {
+  using C = control::CmracSecondOrderConfig<HasOffset>;
+  using Identifier = typename C::Identifier;
+  static const KeyTable<C> t = [] {
+    KeyTable<C> k;
+    add_head_keys(k);
+    k.boolean("start_at_certainty_equivalence", &C::start_at_certainty_equivalence,
+              "theta(0) = theta* of `identifier.theta0`");
+    k.custom(
+        "identifier",
+        [](const YamlSection& s, C& c, Over) {
+          c.identifier = parse_identifier<Identifier>(s, ident::Vector<Identifier::kParameters>::Zero(), robust(c));
+          if (c.start_at_certainty_equivalence && !s.section("identifier").has("theta0"))
+            s.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its "
+                                                   "default (zeros) has k_p = 0, which has no certainty-equivalence "
+                                                   "parameters");
+        },
+        [](std::ostream& os, const C& c, int) { describe_identifier<Identifier>(os, c.identifier); },
+        {{"identifier", "mapping", "—", "required", "below", "the online identifier of the ARX model"}});
+    add_form_sections(k);
+    k.number("gamma_indirect", &C::gamma_indirect, kZeroToTwo, "per update", "indirect (Gauss-Newton) gain")
+        .applies_if(robust<C>)
+        .allowed("in (0, 2); `robust` only");
+    k.number("b_p0_max", &C::b_p0_max, Range::open(0.0, 1.0), "", "|b^_p0| ≤ b_p0_max (zero cancellation)")
+        .applies_if(robust<C>)
+        .allowed("in (0, 1); `robust` only");
+    k.boolean("freeze_on_lost_excitation", &C::freeze_on_lost_excitation,
+              "hold theta while the identifier reports lost excitation (needs `min_excitation_ratio` > 0)")
+        .applies_if(robust<C>)
+        .allowed("`robust` only");
+    return k;
+  }();
+  return t;
+}
+
+template <class C>
+const KeyTable<C>& keys_of() {
+  if constexpr (kIsCmrac<C>) return cmrac_keys<C::kParameters == 5>();
+  else return mrac_keys<C::kParameters == 5>();
+}
+
+// The reference model first (it needs the loop period), then the declarations,
+// then the law's own rules (check_law).
+template <class Law, class C>
+C parse_second_order(const YamlSection& c, double period_s) {
+  C m;
   const ReferenceModelChoice rm = parse_reference_model(c, period_s);
   if (rm.order != control::ReferenceModelOrder::second)
     c.fail("reference_model", "a second-order law needs reference_model.order: 2");
-  out.model = rm.second;
-  c.refuse_renamed("k_p_sign", "plant.gain_sign");
-  if (const auto plant = c.section_if("plant")) {
-    for (const char* key : {"gain_abs_min", "gain_abs_max"})
-      if (plant->has(key))
-        plant->fail(key, "applies to the first order; the second order bounds its gain relative to the "
-                         "model's: robust.rho_min, robust.rho_max");
-    out.plant.gain_sign = parse_gain_sign(*plant);
-    plant->finish();
-  }
-  if (out.form == control::AdaptationForm::robust) out.scaling = parse_law_scaling(c);
-  if (const auto t = c.numbers_if("theta0", N, N)) out.theta0 = to_vector<N>(*t);
-  return out;
+  m.reference_model = rm.second;
+  keys_of<C>().read_keys(c, m);  // parse_controller finishes the section
+  check_law<Law>(c, m);
+  return m;
 }
 
-// The keys MRAC-2 and CMRAC-2 share, into either law's configuration.
-template <int N, class LawConfig>
-void apply(const Common<N>& common, LawConfig& m) {
-  m.form = common.form;
-  m.reference_model = common.model;
-  m.plant = common.plant;
-  m.scaling = common.scaling;
-  if (common.theta0) m.theta0 = *common.theta0;
+template <class C>
+void describe_second_order(std::ostream& os, const C& c) {
+  os << "  order: 2\n  offset: " << (C::kParameters == 5 ? "true" : "false") << "\n";
+  keys_of<C>().write(os, c, 2);
 }
 
 }  // namespace
@@ -117,132 +232,24 @@ const KeyTable<control::SeedLawConfig>& seed_keys_second_order(bool cmrac) {
     return k;
   };
   static const KeyTable<S> mrac = make(false);
-  static const KeyTable<S> cmrac_keys = make(true);
-  return cmrac ? cmrac_keys : mrac;
+  static const KeyTable<S> with_couple = make(true);
+  return cmrac ? with_couple : mrac;
 }
 
-namespace {
-
-// k_sign = sgn(k*) = sgn(k_m) sgn(k_p): the side of zero the bounds must keep k on.
-template <int N>
-control::RobustLawConfig<N> parse_robust(const YamlSection& c, double k_sign) {
-  control::RobustLawConfig<N> r;
-  // The law's default bounds keep k > 0; with sgn(k*) = -1 the default is its mirror image.
-  if (k_sign < 0.0) {
-    r.bounds.lower(control::kThetaK) = -r.bounds.upper(control::kThetaK);
-    r.bounds.upper(control::kThetaK) = -control::default_second_order_box<N>().lower(control::kThetaK);
-  }
-  if (const auto s = c.section_if("robust")) robust_keys_second_order<N>().read(*s, r);
-  return r;
-}
-
-control::SeedLawConfig parse_seed(const YamlSection& c, bool cmrac) {
-  control::SeedLawConfig seed;
-  if (const auto s = c.section_if("seed")) seed_keys_second_order(cmrac).read(*s, seed);
-  return seed;
-}
-
-template <int N>
-void describe_common(std::ostream& os, control::AdaptationForm form, const control::SecondOrderReferenceModel& m,
-                     int gain_sign, const control::SignalScaling& sc, const Vec<N>& theta0) {
-  os << "  order: 2\n  offset: " << (N == 5 ? "true" : "false") << "\n  form: " << control::to_string(form) << "\n";
-  describe_reference_model(os, m);
-  os << "  plant: {gain_sign: " << gain_sign << "}\n";
-  if (form == control::AdaptationForm::robust) describe_scaling(os, sc);
-  os << "  theta0: " << yaml_list(theta0) << "\n";
-}
-
-template <int N>
-void describe_robust(std::ostream& os, const control::RobustLawConfig<N>& r) {
-  os << "  robust:\n";
-  robust_keys_second_order<N>().write(os, r, 4);
-}
-
-void describe_seed(std::ostream& os, const control::SeedLawConfig& s, bool cmrac) {
-  os << "  seed:\n";
-  seed_keys_second_order(cmrac).write(os, s, 4);
-}
-
-}  // namespace
-
-// The default theta0 (u = r, k = 1) on the side of zero sgn(k*) puts k: u = -r when it is -1.
-template <class LawConfig>
-void default_theta0_sign(const YamlSection& c, LawConfig& m) {
-  if (!c.has("theta0")) m.theta0(control::kThetaK) = control::rho_sign(m.reference_model, m.plant.gain_sign);
+std::vector<KeyRow> second_order_rows(bool cmrac) {
+  return cmrac ? cmrac_keys<false>().rows() : mrac_keys<false>().rows();
 }
 
 template <bool HasOffset>
 control::MracSecondOrderConfig<HasOffset> parse_mrac_second_order(const YamlSection& c, double period_s) {
-  constexpr int N = control::kSecondOrderParameters<HasOffset>;
-  control::MracSecondOrderConfig<HasOffset> m;
-  apply(parse_common<N>(c, period_s), m);
-  if (m.form == control::AdaptationForm::robust) {
-    default_theta0_sign(c, m);
-    m.robust = parse_robust<N>(c, control::rho_sign(m.reference_model, m.plant.gain_sign));
-    m.gamma_rho = c.number_or("gamma_rho", m.gamma_rho, kZeroToTwoClosed);
-    // The default rho^(0) (1) on the sign's side, like theta0's k.
-    m.rho0 = c.number_or("rho0", control::rho_sign(m.reference_model, m.plant.gain_sign) * m.rho0, Range::any());
-  } else {
-    m.seed = parse_seed(c, false);
-  }
-  check_law<control::MracSecondOrder<HasOffset>>(c, m);
-  return m;
+  return parse_second_order<control::MracSecondOrder<HasOffset>, control::MracSecondOrderConfig<HasOffset>>(c, period_s);
 }
 
 template <bool HasOffset>
 control::CmracSecondOrderConfig<HasOffset> parse_cmrac_second_order(const YamlSection& c, double period_s) {
-  constexpr int N = control::kSecondOrderParameters<HasOffset>;
-  using Identifier = typename control::CmracSecondOrderConfig<HasOffset>::Identifier;
-  control::CmracSecondOrderConfig<HasOffset> m;
-  apply(parse_common<N>(c, period_s), m);
-  m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
-  m.identifier = parse_identifier<Identifier>(c, ident::Vector<Identifier::kParameters>::Zero(),
-                                              m.form == control::AdaptationForm::robust);
-  if (m.start_at_certainty_equivalence && !c.section("identifier").has("theta0"))
-    c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
-                                           "(zeros) has k_p = 0, which has no certainty-equivalence parameters");
-  if (m.form == control::AdaptationForm::robust) {
-    default_theta0_sign(c, m);
-    m.robust = parse_robust<N>(c, control::rho_sign(m.reference_model, m.plant.gain_sign));
-    m.gamma_indirect = c.number_or("gamma_indirect", m.gamma_indirect, kZeroToTwo);
-    m.b_p0_max = c.number_or("b_p0_max", m.b_p0_max, Range::open(0.0, 1.0));
-    m.freeze_on_lost_excitation = c.boolean_or("freeze_on_lost_excitation", true);
-  } else {
-    m.seed = parse_seed(c, true);
-  }
-  check_law<control::CmracSecondOrder<HasOffset>>(c, m);
-  return m;
+  return parse_second_order<control::CmracSecondOrder<HasOffset>, control::CmracSecondOrderConfig<HasOffset>>(c,
+                                                                                                             period_s);
 }
-
-namespace {
-
-template <bool HasOffset>
-void describe_mrac(std::ostream& os, const control::MracSecondOrderConfig<HasOffset>& c) {
-  describe_common(os, c.form, c.reference_model, c.plant.gain_sign, c.scaling, c.theta0);
-  if (c.form == control::AdaptationForm::robust) {
-    describe_robust(os, c.robust);
-    os << "  gamma_rho: " << c.gamma_rho << "\n  rho0: " << c.rho0 << "\n";
-  } else {
-    describe_seed(os, c.seed, false);
-  }
-}
-
-template <bool HasOffset>
-void describe_cmrac(std::ostream& os, const control::CmracSecondOrderConfig<HasOffset>& c) {
-  using Identifier = typename control::CmracSecondOrderConfig<HasOffset>::Identifier;
-  describe_common(os, c.form, c.reference_model, c.plant.gain_sign, c.scaling, c.theta0);
-  os << "  start_at_certainty_equivalence: " << (c.start_at_certainty_equivalence ? "true" : "false") << "\n";
-  describe_identifier<Identifier>(os, c.identifier);
-  if (c.form == control::AdaptationForm::robust) {
-    describe_robust(os, c.robust);
-    os << "  gamma_indirect: " << c.gamma_indirect << "\n  b_p0_max: " << c.b_p0_max
-       << "\n  freeze_on_lost_excitation: " << (c.freeze_on_lost_excitation ? "true" : "false") << "\n";
-  } else {
-    describe_seed(os, c.seed, true);
-  }
-}
-
-}  // namespace
 
 template const KeyTable<control::RobustLawConfig<4>>& robust_keys_second_order<4>();
 template const KeyTable<control::RobustLawConfig<5>>& robust_keys_second_order<5>();
@@ -251,9 +258,9 @@ template control::MracSecondOrderConfig<true> parse_mrac_second_order<true>(cons
 template control::CmracSecondOrderConfig<false> parse_cmrac_second_order<false>(const YamlSection&, double);
 template control::CmracSecondOrderConfig<true> parse_cmrac_second_order<true>(const YamlSection&, double);
 
-void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>& c) { describe_mrac(os, c); }
-void describe_law(std::ostream& os, const control::MracSecondOrderConfig<true>& c) { describe_mrac(os, c); }
-void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<false>& c) { describe_cmrac(os, c); }
-void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<true>& c) { describe_cmrac(os, c); }
+void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>& c) { describe_second_order(os, c); }
+void describe_law(std::ostream& os, const control::MracSecondOrderConfig<true>& c) { describe_second_order(os, c); }
+void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<false>& c) { describe_second_order(os, c); }
+void describe_law(std::ostream& os, const control::CmracSecondOrderConfig<true>& c) { describe_second_order(os, c); }
 
 }  // namespace cmracd::config

@@ -5,6 +5,7 @@
 // the built configuration is then checked by constructing the law once, and a
 // rule it rejects becomes a ConfigError at the controller section.
 #include <ostream>
+#include <vector>
 
 #include "config/key_table.hpp"
 #include "control/second_order/cmrac.hpp"
@@ -26,6 +27,8 @@ control::CmracSecondOrderConfig<HasOffset> parse_cmrac_second_order(const YamlSe
 template <int N>
 const KeyTable<control::RobustLawConfig<N>>& robust_keys_second_order();
 const KeyTable<control::SeedLawConfig>& seed_keys_second_order(bool cmrac);
+// The controller keys of MRAC-2 or CMRAC-2 (robust: and seed: collapsed), for the docs.
+std::vector<KeyRow> second_order_rows(bool cmrac);
 
 // The key values, as lines of the resolved profile (indented under `controller:`).
 void describe_law(std::ostream& os, const control::MracSecondOrderConfig<false>& c);
