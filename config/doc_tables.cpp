@@ -56,6 +56,7 @@ std::vector<DocTable> doc_tables() {
       {"controller.robust", markdown_table(robust_keys_second_order<4>().rows())},
       {"controller.seed", markdown_table(seed_keys_second_order(true).rows())},
       {"controller.identifier", markdown_table(identifier_rows())},
+      {"controller.first_order", markdown_table(first_order_rows())},
       {"controller.robust.order_1", markdown_table(robust_keys_first_order<false>().rows())},
       {"hal.sim", markdown_table(sim_keys().rows(Rows::collapsed))},
       {"hal.sim.plant.arx", markdown_table(plant_kind_rows(hal::sim::PlantKind::arx))},

@@ -1,9 +1,9 @@
 // `controller: {type: mrac | cmrac, order: 1, offset: true | false, ...}`: the
-// first-order adaptive laws. Keys and ranges: docs/configuration_controller.md.
+// first-order adaptive laws. Keys and ranges: docs/configuration_controller.md
+// (tables generated from here).
 #include "config/first_order_controller_section.hpp"
 
 #include <cmath>
-#include <cstdint>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -21,17 +21,7 @@ namespace cmracd::config {
 
 namespace {
 
-const Range kZeroToTwo{0.0, 2.0, true, true};      // (0, 2)
-
-// A vector of the law's length: [theta, k (, d)] or [-a_p, b_p (, c)].
-template <bool HasOffset>
-control::FirstOrderParameters<HasOffset> vector_n(const YamlSection& s, const std::string& key) {
-  constexpr int n = control::kFirstOrderParameters<HasOffset>;
-  const std::vector<double> v = s.numbers(key, n, n);
-  control::FirstOrderParameters<HasOffset> out;
-  for (int i = 0; i < n; ++i) out(i) = v[static_cast<std::size_t>(i)];
-  return out;
-}
+const Range kZeroToTwo{0.0, 2.0, true, true};  // (0, 2)
 
 template <class Vector>
 std::string list_text(const Vector& v) {
@@ -39,6 +29,191 @@ std::string list_text(const Vector& v) {
   use_exact_numbers(os);
   os << yaml_list(v);
   return os.str();
+}
+
+template <bool HasOffset>
+bool robust(const control::FirstOrderLawConfig<HasOffset>& law) {
+  return law.form == control::AdaptationForm::robust;
+}
+
+// identifier.theta0 [-a_p, b_p (, c)] by default: zeros, but b_p at the nearest value the
+// robust law admits (sgn(b_p) gain_abs_min), so that the default meets its rule.
+template <bool HasOffset>
+auto default_identifier_theta0(const control::CmracFirstOrderConfig<HasOffset>& m) {
+  using Identifier = typename control::CmracFirstOrderConfig<HasOffset>::Identifier;
+  ident::Vector<Identifier::kParameters> theta0 = ident::Vector<Identifier::kParameters>::Zero();
+  // Without gain_abs_min (the law requires it and says so) the default stays at zero.
+  if (robust(m.law) && std::isfinite(m.law.plant.gain_abs_min))
+    theta0(1) = static_cast<double>(m.law.plant.gain_sign) * m.law.plant.gain_abs_min;
+  return theta0;
+}
+
+std::string pad(int indent) { return std::string(static_cast<std::size_t>(indent), ' '); }
+
+// What is known of b_p (engineering units: output units per input unit per
+// tick): the robust form needs gain_abs_max (and CMRAC gain_abs_min), the
+// seed form only the sign. gain_abs_min <= gain_abs_max and CMRAC's need
+// of gain_abs_min are the law's rules (check_law).
+KeyTable<control::PlantKnowledge> plant_keys(bool robust_form) {
+  using P = control::PlantKnowledge;
+  KeyTable<P> k;
+  add_gain_sign_key(k, "the known sign of b_p");
+  if (!robust_form) return k;
+  k.renamed("b_abs_max", "plant.gain_abs_max");
+  k.renamed("b_abs_min", "plant.gain_abs_min");
+  k.number("gain_abs_max", &P::gain_abs_max, Range::positive(), "y per u per tick",
+           "bound on |b_p| (stability of the robust law); `robust` only", Presence::required)
+      .allowed("> 0; `gamma` |b_p|max per unit < 2 (checked by the law)");
+  k.number("gain_abs_min", &P::gain_abs_min, Range::positive(), "y per u per tick",
+           "CMRAC: |b^| is kept ≥ this; **required with `cmrac`, `robust`**")
+      .allowed("> 0, ≤ `gain_abs_max`; `robust` only")
+      .default_shown_as("unset (MRAC does not use it)");
+  return k;
+}
+
+// The direct law MRAC-1 and CMRAC-1 share: form, reference model (read
+// first: it needs the loop period), plant knowledge, scaling, theta0, and
+// robust: (seed: is the caller's: CMRAC's has gamma_couple).
+template <bool HasOffset>
+KeyTable<control::FirstOrderLawConfig<HasOffset>> law_keys() {
+  using L = control::FirstOrderLawConfig<HasOffset>;
+  KeyTable<L> k;
+  k.custom(  // read by parse_controller (it picks the law), written by describe_law
+      "offset", [](const YamlSection&, L&, Over) {}, [](std::ostream&, const L&, int) {},
+      {{"offset", "boolean", "—", "false", "", "`HasOffset`: the constant d in the law (and c in the ARX model)"}});
+  k.choice("form", &L::form, {{"robust", control::AdaptationForm::robust}, {"seed", control::AdaptationForm::seed}},
+           "as for order 2", Presence::required);
+  k.custom(
+      "reference_model", [](const YamlSection&, L&, Over) {},
+      [](std::ostream& os, const L& law, int) { describe_reference_model(os, law.reference_model); },
+      {{"reference_model", "mapping", "—", "required", "order 1 only", "W_m = b_m / (z + a_m)"}});
+  k.renamed("k_p_sign", "plant.gain_sign");
+  k.section("plant", &L::plant, plant_keys(true), Presence::required).applies_if(robust<HasOffset>);
+  k.section("plant", &L::plant, plant_keys(false)).applies_if([](const L& law) { return !robust(law); });
+  k.section("scaling", &L::scaling, scaling_keys(), Presence::required).applies_if(robust<HasOffset>);
+  k.vector("theta0", &L::theta0, "engineering", "initial `[theta, k (, d)]`")
+      .default_is("zeros; with `robust`, zeros moved into `robust.bounds` (k = 1e-12 with the default bounds)")
+      .allowed("finite; with `robust` inside `robust.bounds`");
+  k.custom(
+       "robust",
+       [](const YamlSection& c, L& law, Over) {
+         // Defaults that agree with each other: the law's default bounds keep
+         // k > 0, so with sgn(k*) = sgn(b_m) sgn(b_p) = -1 they are mirrored
+         // (bounds: given replaces both ends); the default theta0 (zeros) is
+         // projected into the bounds (k = 1e-12 by default: a cold start).
+         const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.gain_sign);
+         if (k_sign < 0.0) {
+           law.bounds.lower(control::kGain) = -law.bounds.upper(control::kGain);
+           law.bounds.upper(control::kGain) = -L::default_bounds().lower(control::kGain);
+         }
+         if (const auto r = c.section_if("robust")) robust_keys_first_order<HasOffset>().read(*r, law);
+         if (!c.has("theta0")) law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
+       },
+       [](std::ostream& os, const L& law, int indent) {
+         os << pad(indent) << "robust:\n";
+         robust_keys_first_order<HasOffset>().write(os, law, indent + 2);
+       },
+       {{"robust", "mapping", "—", "defaults below", "`form: robust` only", "the robust law"}})
+      .applies_if(robust<HasOffset>);
+  return k;
+}
+
+// `seed: {gamma, dead_zone (, gamma_couple)}`: S is the law (MRAC-1) or CMRAC-1's
+// configuration, whose `law_of` is the direct law's.
+template <class S, class LawOf>
+void add_seed_key(KeyTable<S>& k, LawOf law_of, double S::*gamma_couple) {
+  k.custom(
+       "seed",
+       [=](const YamlSection& c, S& v, Over) {
+         const auto s = c.section_if("seed");
+         if (!s) return;
+         auto& law = law_of(v);
+         law.gamma = s->number_or("gamma", law.gamma, Range::positive());
+         law.dead_zone.absolute = s->number_or("dead_zone", 0.0, Range::non_negative());
+         if (gamma_couple) v.*gamma_couple = s->number_or("gamma_couple", 0.0, Range::non_negative());
+         s->finish();
+       },
+       [=](std::ostream& os, const S& v, int indent) {
+         const auto& law = law_of(v);
+         os << pad(indent) << "seed: {gamma: " << law.gamma << ", dead_zone: " << law.dead_zone.absolute;
+         if (gamma_couple) os << ", gamma_couple: " << v.*gamma_couple;
+         os << "}\n";
+       },
+       {{"seed", "mapping", "—", "defaults below", "`form: seed` only", "the seed law"}})
+      .applies_if([=](const S& v) { return !robust(law_of(v)); });
+}
+
+template <bool HasOffset>
+const KeyTable<control::FirstOrderLawConfig<HasOffset>>& mrac_keys() {
+  using L = control::FirstOrderLawConfig<HasOffset>;
+  static const KeyTable<L> t = [] {
+    KeyTable<L> k = law_keys<HasOffset>();
+    add_seed_key<L>(k, [](auto& law) -> auto& { return law; }, nullptr);
+    return k;
+  }();
+  return t;
+}
+
+template <bool HasOffset>
+const KeyTable<control::CmracFirstOrderConfig<HasOffset>>& cmrac_keys() {
+  using C = control::CmracFirstOrderConfig<HasOffset>;
+  using Identifier = typename C::Identifier;
+  const auto is_robust = [](const C& c) { return robust(c.law); };
+  static const KeyTable<C> t = [&] {
+    KeyTable<C> k;
+    k.merge(&C::law, law_keys<HasOffset>());
+    add_seed_key<C>(k, [](auto& c) -> auto& { return c.law; }, &C::gamma_couple);
+    k.boolean("start_at_certainty_equivalence", &C::start_at_certainty_equivalence,
+              "theta(0) = the CE parameters of `identifier.theta0`; `cmrac` only");
+    k.custom(
+        "identifier",
+        [](const YamlSection& c, C& m, Over) {
+          m.identifier = parse_identifier<Identifier>(c, default_identifier_theta0(m), robust(m.law));
+          if (m.start_at_certainty_equivalence && !robust(m.law) && !c.section("identifier").has("theta0"))
+            c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
+                                                   "(zeros) has b_p = 0, which has no certainty-equivalence parameters");
+        },
+        [](std::ostream& os, const C& m, int) { describe_identifier<Identifier>(os, m.identifier); },
+        {{"identifier", "mapping", "—", "required", "`cmrac` only", "as for order 2 (below)"}});
+    // At the controller level, as gamma_indirect of the second-order CMRAC.
+    k.number("gamma_indirect", &C::gamma_indirect, kZeroToTwo, "per update", "gain of the indirect step")
+        .applies_if(is_robust)
+        .allowed("in (0, 2); `cmrac`, `robust` only");
+    k.integer("indirect_warmup_updates", &C::indirect_warmup_updates, 0, 1000000000L, "updates",
+              "identifier updates before the indirect step runs")
+        .applies_if(is_robust)
+        .allowed("0 .. 1e9; `cmrac`, `robust` only");
+    return k;
+  }();
+  return t;
+}
+
+// The values of the law's cross-key rules that no key gave (check_law names them).
+template <bool HasOffset>
+std::vector<DefaultUsed> defaults_used(const YamlSection& c, const control::FirstOrderLawConfig<HasOffset>& law) {
+  const std::string mods = robust(law) ? "robust" : "seed";
+  const std::optional<YamlSection> m = c.section_if(mods);
+  std::vector<DefaultUsed> d;
+  std::ostringstream gamma;
+  use_exact_numbers(gamma);
+  gamma << law.gamma;
+  if (!m || !m->has("gamma")) d.push_back({mods + ".gamma", "gamma = ", gamma.str()});
+  if (robust(law) && (!m || !m->has("bounds")))
+    d.push_back({"robust.bounds", "bounds", "lower " + list_text(law.bounds.lower) + ", upper " + list_text(law.bounds.upper)});
+  if (!c.has("theta0")) d.push_back({"theta0", "theta0 must", list_text(law.theta0)});
+  return d;
+}
+
+control::FirstOrderReferenceModel reference_model_of(const YamlSection& c, double period_s) {
+  const ReferenceModelChoice rm = parse_reference_model(c, period_s);
+  if (rm.order != control::ReferenceModelOrder::first)
+    c.fail("reference_model", "a first-order law needs reference_model.order: 1");
+  return rm.first;
+}
+
+template <bool HasOffset>
+void describe_order(std::ostream& os) {
+  os << "  order: 1\n  offset: " << (HasOffset ? "true" : "false") << "\n";
 }
 
 }  // namespace
@@ -57,188 +232,51 @@ const KeyTable<control::FirstOrderLawConfig<HasOffset>>& robust_keys_first_order
   return t;
 }
 
-template const KeyTable<control::FirstOrderLawConfig<false>>& robust_keys_first_order<false>();
-template const KeyTable<control::FirstOrderLawConfig<true>>& robust_keys_first_order<true>();
-
-namespace {
-
-// The direct law MRAC-1 and CMRAC-1 share: form, reference model, plant
-// knowledge, scaling, theta0, and the robust: or seed: section.
-// `mods` receives the robust: or seed: section (if given) for the caller to read its own keys from and finish.
-template <bool HasOffset>
-control::FirstOrderLawConfig<HasOffset> parse_law(const YamlSection& c, double period_s,
-                                                  std::optional<YamlSection>& mods) {
-  control::FirstOrderLawConfig<HasOffset> law;
-  law.form = control::adaptation_form_from_string(c.choice("form", {"robust", "seed"}));
-  const ReferenceModelChoice rm = parse_reference_model(c, period_s);
-  if (rm.order != control::ReferenceModelOrder::first)
-    c.fail("reference_model", "a first-order law needs reference_model.order: 1");
-  law.reference_model = rm.first;
-  c.refuse_renamed("k_p_sign", "plant.gain_sign");
-  const bool robust = law.form == control::AdaptationForm::robust;
-
-  // What is known of b_p (engineering units: output units per input unit per tick).
-  // Required with the robust form (gain_abs_max); the seed form needs only the sign (default +1).
-  if (const auto plant = robust ? std::optional<YamlSection>(c.section("plant")) : c.section_if("plant")) {
-    const YamlSection& p = *plant;
-    law.plant.gain_sign = parse_gain_sign(p);
-    if (robust) {
-      p.refuse_renamed("b_abs_max", "plant.gain_abs_max");
-      p.refuse_renamed("b_abs_min", "plant.gain_abs_min");
-      // gain_abs_min <= gain_abs_max, and CMRAC's need of gain_abs_min: the law's rules (check_law).
-      law.plant.gain_abs_max = p.number("gain_abs_max", Range::positive());
-      if (p.has("gain_abs_min")) law.plant.gain_abs_min = p.number("gain_abs_min", Range::positive());
-    }
-    p.finish();
-  }
-
-  if (robust) law.scaling = parse_law_scaling(c);
-  const bool theta0_given = c.has("theta0");
-  if (theta0_given) law.theta0 = vector_n<HasOffset>(c, "theta0");
-
-  if (robust) {
-    if (c.has("seed")) c.fail("seed", "the seed: section applies to form: seed only");
-    // sgn(k*) = sgn(b_m) sgn(b_p): the side of zero the bounds keep k on.
-    const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.gain_sign);
-    // Defaults that agree with each other: the law's default bounds keep k > 0,
-    // so with sgn(k*) = -1 they are mirrored (bounds: given replaces both
-    // ends); the default theta0 (zeros) is projected into the bounds (k = 1e-12
-    // by default: a cold start).
-    if (k_sign < 0.0) {
-      law.bounds.lower(control::kGain) = -law.bounds.upper(control::kGain);
-      law.bounds.upper(control::kGain) = -control::FirstOrderLawConfig<HasOffset>::default_bounds().lower(control::kGain);
-    }
-    mods = c.section_if("robust");
-    if (mods) robust_keys_first_order<HasOffset>().read(*mods, law);
-    if (!theta0_given) law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
-  } else {
-    if (c.has("robust")) c.fail("robust", "the robust: section applies to form: robust only");
-    mods = c.section_if("seed");
-    if (const auto& s = mods) {
-      law.gamma = s->number_or("gamma", law.gamma, Range::positive());
-      law.dead_zone.absolute = s->number_or("dead_zone", 0.0, Range::non_negative());
-    }
-  }
-  return law;
-}
-
-template <bool HasOffset>
-void describe_direct(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
-  const bool robust = c.form == control::AdaptationForm::robust;
-  os << "  order: 1\n  offset: " << (HasOffset ? "true" : "false") << "\n  form: " << control::to_string(c.form)
-     << "\n";
-  describe_reference_model(os, c.reference_model);
-  os << "  plant: {gain_sign: " << c.plant.gain_sign;
-  // gain_abs_min is unset (NaN) for MRAC, which does not use it: never written as "nan".
-  if (robust && std::isfinite(c.plant.gain_abs_min)) os << ", gain_abs_min: " << c.plant.gain_abs_min;
-  if (robust) os << ", gain_abs_max: " << c.plant.gain_abs_max;
-  os << "}\n";
-  if (robust) describe_scaling(os, c.scaling);
-  os << "  theta0: ";
-  os << yaml_list(c.theta0);
-  os << "\n";
-}
-
-template <bool HasOffset>
-void describe_modifications(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
-  if (c.form == control::AdaptationForm::robust) {
-    os << "  robust:\n";
-    robust_keys_first_order<HasOffset>().write(os, c, 4);
-  } else {
-    os << "  seed: {gamma: " << c.gamma << ", dead_zone: " << c.dead_zone.absolute;
-  }
-}
-
-template <bool HasOffset>
-void describe_mrac(std::ostream& os, const control::FirstOrderLawConfig<HasOffset>& c) {
-  describe_direct(os, c);
-  describe_modifications(os, c);
-  if (c.form == control::AdaptationForm::seed) os << "}\n";
-}
-
-template <bool HasOffset>
-void describe_cmrac(std::ostream& os, const control::CmracFirstOrderConfig<HasOffset>& c) {
-  describe_direct(os, c.law);
-  os << "  start_at_certainty_equivalence: " << (c.start_at_certainty_equivalence ? "true" : "false") << "\n";
-  describe_identifier<typename control::CmracFirstOrderConfig<HasOffset>::Identifier>(os, c.identifier);
-  describe_modifications(os, c.law);
-  if (c.law.form == control::AdaptationForm::robust)
-    os << "  gamma_indirect: " << c.gamma_indirect << "\n  indirect_warmup_updates: " << c.indirect_warmup_updates
-       << "\n";
-  else
-    os << ", gamma_couple: " << c.gamma_couple << "}\n";
-}
-
-// The values of the law's cross-key rules that no key gave (check_law names them).
-template <bool HasOffset>
-std::vector<DefaultUsed> defaults_used(const YamlSection& c, const control::FirstOrderLawConfig<HasOffset>& law) {
-  const bool robust = law.form == control::AdaptationForm::robust;
-  const std::string mods = robust ? "robust" : "seed";
-  const std::optional<YamlSection> m = c.section_if(mods);
-  std::vector<DefaultUsed> d;
-  std::ostringstream gamma;
-  use_exact_numbers(gamma);
-  gamma << law.gamma;
-  if (!m || !m->has("gamma")) d.push_back({mods + ".gamma", "gamma = ", gamma.str()});
-  if (robust && (!m || !m->has("bounds")))
-    d.push_back({"robust.bounds", "bounds", "lower " + list_text(law.bounds.lower) + ", upper " + list_text(law.bounds.upper)});
-  if (!c.has("theta0")) d.push_back({"theta0", "theta0 must", list_text(law.theta0)});
-  return d;
-}
-
-}  // namespace
+std::vector<KeyRow> first_order_rows() { return cmrac_keys<false>().rows(); }
 
 template <bool HasOffset>
 control::FirstOrderLawConfig<HasOffset> parse_mrac_first_order(const YamlSection& c, double period_s) {
-  std::optional<YamlSection> mods;
-  control::FirstOrderLawConfig<HasOffset> m = parse_law<HasOffset>(c, period_s, mods);
-  if (mods) mods->finish();
+  control::FirstOrderLawConfig<HasOffset> m;
+  m.reference_model = reference_model_of(c, period_s);
+  mrac_keys<HasOffset>().read_keys(c, m);  // parse_controller finishes the section
   check_law<control::MracFirstOrder<HasOffset>>(c, m, defaults_used(c, m));
   return m;
 }
 
 template <bool HasOffset>
 control::CmracFirstOrderConfig<HasOffset> parse_cmrac_first_order(const YamlSection& c, double period_s) {
-  using Identifier = typename control::CmracFirstOrderConfig<HasOffset>::Identifier;
   control::CmracFirstOrderConfig<HasOffset> m;
-  std::optional<YamlSection> mods;
-  m.law = parse_law<HasOffset>(c, period_s, mods);
-  const bool robust = m.law.form == control::AdaptationForm::robust;
-  // The robust CMRAC keeps |b^| in [gain_abs_min, gain_abs_max]: no default would be right for every
-  // plant, so the law requires it (check_law); the default identifier theta0 below starts at it.
-  m.start_at_certainty_equivalence = c.boolean_or("start_at_certainty_equivalence", false);
-  // identifier.theta0 [-a_p, b_p (, c)] by default: zeros, but b_p at the nearest value
-  // the robust law admits (sgn(b_p) gain_abs_min), so that the default meets its rule.
-  ident::Vector<Identifier::kParameters> theta0 = ident::Vector<Identifier::kParameters>::Zero();
-  if (robust) theta0(1) = static_cast<double>(m.law.plant.gain_sign) * m.law.plant.gain_abs_min;
-  m.identifier = parse_identifier<Identifier>(c, theta0, robust);
-  if (m.start_at_certainty_equivalence && !robust && !c.section("identifier").has("theta0"))
-    c.section("identifier").fail("theta0", "is required with start_at_certainty_equivalence: true: its default "
-                                           "(zeros) has b_p = 0, which has no certainty-equivalence parameters");
-  if (m.law.form == control::AdaptationForm::robust) {
-    // At the controller level, as gamma_indirect of the second-order CMRAC.
-    m.gamma_indirect = c.number_or("gamma_indirect", m.gamma_indirect, kZeroToTwo);
-    m.indirect_warmup_updates =
-        static_cast<std::uint32_t>(c.integer_or("indirect_warmup_updates", 0, 0, 1000000000));
-  } else if (mods) {
-    m.gamma_couple = mods->number_or("gamma_couple", 0.0, Range::non_negative());
-  }
-  if (mods) mods->finish();
+  m.law.reference_model = reference_model_of(c, period_s);
+  cmrac_keys<HasOffset>().read_keys(c, m);
   std::vector<DefaultUsed> defaults = defaults_used(c, m.law);
   if (!c.section("identifier").has("theta0"))
-    defaults.push_back({"identifier.theta0", "identifier theta0", list_text(theta0)});
+    defaults.push_back({"identifier.theta0", "identifier theta0", list_text(default_identifier_theta0(m))});
   check_law<control::CmracFirstOrder<HasOffset>>(c, m, defaults);
   return m;
 }
 
+template const KeyTable<control::FirstOrderLawConfig<false>>& robust_keys_first_order<false>();
+template const KeyTable<control::FirstOrderLawConfig<true>>& robust_keys_first_order<true>();
 template control::FirstOrderLawConfig<false> parse_mrac_first_order<false>(const YamlSection&, double);
 template control::FirstOrderLawConfig<true> parse_mrac_first_order<true>(const YamlSection&, double);
 template control::CmracFirstOrderConfig<false> parse_cmrac_first_order<false>(const YamlSection&, double);
 template control::CmracFirstOrderConfig<true> parse_cmrac_first_order<true>(const YamlSection&, double);
 
-void describe_law(std::ostream& os, const control::FirstOrderLawConfig<false>& c) { describe_mrac(os, c); }
-void describe_law(std::ostream& os, const control::FirstOrderLawConfig<true>& c) { describe_mrac(os, c); }
-void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<false>& c) { describe_cmrac(os, c); }
-void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<true>& c) { describe_cmrac(os, c); }
+void describe_law(std::ostream& os, const control::FirstOrderLawConfig<false>& c) {
+  describe_order<false>(os);
+  mrac_keys<false>().write(os, c, 2);
+}
+void describe_law(std::ostream& os, const control::FirstOrderLawConfig<true>& c) {
+  describe_order<true>(os);
+  mrac_keys<true>().write(os, c, 2);
+}
+void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<false>& c) {
+  describe_order<false>(os);
+  cmrac_keys<false>().write(os, c, 2);
+}
+void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<true>& c) {
+  describe_order<true>(os);
+  cmrac_keys<true>().write(os, c, 2);
+}
 
 }  // namespace cmracd::config

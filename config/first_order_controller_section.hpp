@@ -6,6 +6,7 @@
 // configuration is then checked by constructing the law once, and a rule it
 // rejects becomes a ConfigError at the controller section.
 #include <ostream>
+#include <vector>
 
 #include "config/key_table.hpp"
 #include "control/first_order/cmrac.hpp"
@@ -30,6 +31,9 @@ extern template control::CmracFirstOrderConfig<true> parse_cmrac_first_order<tru
 // the resolved profile and the docs.
 template <bool HasOffset>
 const KeyTable<control::FirstOrderLawConfig<HasOffset>>& robust_keys_first_order();
+
+// The controller keys of CMRAC-1 (MRAC-1's are a subset), for the docs.
+std::vector<KeyRow> first_order_rows();
 
 // The key values, as lines of the resolved profile (indented under `controller:`).
 void describe_law(std::ostream& os, const control::FirstOrderLawConfig<false>& c);

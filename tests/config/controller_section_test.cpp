@@ -278,6 +278,14 @@ TEST(ControllerSection, FirstOrderErrorsNameFileLineKeyAndRule) {
                {"controller.identifier", "unknown key", "identifier"});
 }
 
+TEST(ControllerSection, FirstOrderCmracWithoutGainAbsMinNamesThatKey) {
+  // The default identifier.theta0 starts at gain_abs_min; without it the
+  // error must name plant.gain_abs_min, not the identifier's NaN theta0.
+  const std::string cmrac1 = replaced(replaced(kMrac1, "type: mrac", "type: cmrac"), "  robust:\n",
+                                      "  identifier: {kind: rls}\n  robust:\n");
+  expect_error(cmrac1, {"controller.plant.gain_abs_min", "plant.gain_abs_min is required", "  plant:"});
+}
+
 TEST(ControllerSection, UnknownKeysAreRejected) {
   expect_error(replaced(kCmrac, "    gamma: 0.4\n", "    gamma: 0.4\n    gama: 1\n"),
                {"controller.robust.gama", "unknown key", "gama: 1"});
