@@ -7,6 +7,7 @@
 #include "config/hal_section.hpp"
 #include "config/identifier_section.hpp"
 #include "config/profile_keys.hpp"
+#include "config/program_section.hpp"
 #include "config/second_order_controller_section.hpp"
 #include "config/sim_plant_section.hpp"
 #include "config/sim_section.hpp"
@@ -47,6 +48,8 @@ std::vector<DocTable> doc_tables() {
   return {
       {"loop", markdown_table(loop_keys().rows())},
       {"output", markdown_table(output_keys().rows())},
+      {"reference", markdown_table(reference_keys().rows())},
+      {"reference.program", markdown_table(program_rows())},
       {"log", markdown_table(log_keys().rows())},
       {"summary", markdown_table(summary_keys().rows())},
       {"supervisor", markdown_table(supervisor_key_rows())},

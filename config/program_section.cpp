@@ -1,88 +1,120 @@
 #include "config/program_section.hpp"
 
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "config/yaml_section.hpp"
 
 namespace cmracd::config {
 
 namespace {
 
-control::ReferenceProgramConfig parse_program(const YamlSection& p) {
-  using control::ProgramKind;
-  control::ReferenceProgramConfig c;
-  const std::string kind =
-      p.choice("kind", {"constant", "step", "staircase", "square", "sine", "prbs", "chirp", "ramp", "propeller"});
-  c.kind = control::program_kind_from_string(kind);
-  c.offset = p.number_or("offset", 0.0, Range::any());
-  const bool shaped = c.kind != ProgramKind::constant && c.kind != ProgramKind::staircase &&
-                      c.kind != ProgramKind::propeller;
-  if (shaped) c.amplitude = p.number("amplitude", Range::any());
-  c.start_s = p.number_or("start_s", 0.0, Range::non_negative());
-  switch (c.kind) {
-    case ProgramKind::square:
-    case ProgramKind::sine:
-    case ProgramKind::ramp:
-    case ProgramKind::chirp: c.period_s = p.number("period_s", Range::positive()); break;
-    case ProgramKind::staircase: {
-      c.period_s = p.number("period_s", Range::positive());
-      const auto levels = p.numbers("levels", 1, control::kMaxStaircaseLevels);
-      c.n_levels = static_cast<int>(levels.size());
-      for (std::size_t i = 0; i < levels.size(); ++i) c.levels[i] = levels[i];
-      break;
-    }
-    default: break;
-  }
-  if (c.kind == ProgramKind::prbs) {
-    c.hold_s = p.number("hold_s", Range::positive());
-    c.seed = static_cast<std::uint32_t>(p.integer_or("seed", 1, 1, 2147483647L));
-  }
-  if (c.kind == ProgramKind::chirp) {
-    c.f0_hz = p.number("f0_hz", Range::positive());
-    c.f1_hz = p.number("f1_hz", Range::positive());
-  }
-  if (c.kind == ProgramKind::propeller) c.propeller_k = p.number("k_nm_per_rpm2", Range::positive());
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    p.fail("", e.what());
-  }
-  p.finish();
-  return c;
+using control::ProgramKind;
+using P = control::ReferenceProgramConfig;
+
+// A key that only some kinds read: elsewhere it is an unknown key.
+auto for_kinds(std::initializer_list<ProgramKind> kinds) {
+  return [set = std::vector<ProgramKind>(kinds)](const P& p) {
+    for (ProgramKind k : set)
+      if (p.kind == k) return true;
+    return false;
+  };
+}
+
+const KeyTable<P>& program_keys() {
+  static const KeyTable<P> t = [] {
+    using K = ProgramKind;
+    std::vector<std::pair<std::string, ProgramKind>> kinds;
+    for (K k : {K::constant, K::step, K::staircase, K::square, K::sine, K::prbs, K::chirp, K::ramp, K::propeller})
+      kinds.emplace_back(control::to_string(k), k);
+    KeyTable<P> k;
+    k.choice("kind", &P::kind, kinds, "the shape; every program is `offset + amplitude × shape`", Presence::required);
+    k.number("offset", &P::offset, Range::any(), "output unit", "added to the shape (all kinds)");
+    k.number("amplitude", &P::amplitude, Range::any(), "output unit", "the shape's size (step, square, sine, prbs, chirp, ramp)",
+             Presence::required)
+        .applies_if(for_kinds({K::step, K::square, K::sine, K::prbs, K::chirp, K::ramp}));
+    k.number("start_s", &P::start_s, Range::non_negative(), "s", "when the shape starts (all kinds)");
+    k.number("period_s", &P::period_s, Range::positive(), "s",
+             "period: square, sine; sweep duration: chirp; rise time: ramp; dwell: staircase", Presence::required)
+        .applies_if(for_kinds({K::square, K::sine, K::chirp, K::ramp, K::staircase}));
+    k.custom(
+         "levels",
+         [](const YamlSection& s, P& p, Over) {
+           const std::vector<double> levels = s.numbers("levels", 1, control::kMaxStaircaseLevels);
+           p.n_levels = static_cast<int>(levels.size());
+           for (std::size_t i = 0; i < levels.size(); ++i) p.levels[i] = levels[i];
+         },
+         [](std::ostream& os, const P& p, int indent) {
+           os << std::string(static_cast<std::size_t>(indent), ' ') << "levels: [";
+           for (int i = 0; i < p.n_levels; ++i) os << (i ? ", " : "") << p.levels[static_cast<std::size_t>(i)];
+           os << "]\n";
+         },
+         {{"levels", "list of numbers", "output unit", "required", "1 .. 32 finite numbers", "the levels, in turn (staircase)"}})
+        .applies_if(for_kinds({K::staircase}));
+    k.number("hold_s", &P::hold_s, Range::positive(), "s", "bit time (prbs)", Presence::required)
+        .applies_if(for_kinds({K::prbs}));
+    k.integer("seed", &P::seed, 1, 2147483647L, "", "the sequence's seed (prbs)").applies_if(for_kinds({K::prbs})).allowed("1 .. 2³¹−1");
+    k.number("f0_hz", &P::f0_hz, Range::positive(), "Hz", "chirp: start frequency", Presence::required)
+        .applies_if(for_kinds({K::chirp}));
+    k.number("f1_hz", &P::f1_hz, Range::positive(), "Hz", "chirp: end frequency", Presence::required)
+        .applies_if(for_kinds({K::chirp}));
+    k.number("k_nm_per_rpm2", &P::propeller_k, Range::positive(), "Nm/rpm²",
+             "propeller: set-point = offset + k n² from `loop.speed_channel`", Presence::required)
+        .applies_if(for_kinds({K::propeller}));
+    return k;
+  }();
+  return t;
 }
 
 }  // namespace
 
+const KeyTable<ReferenceSettings>& reference_keys() {
+  static const KeyTable<ReferenceSettings> t = [] {
+    KeyTable<ReferenceSettings> k;
+    k.custom(
+        "program",
+        [](const YamlSection& r, ReferenceSettings& s, Over) {
+          const YamlSection p = r.section("program");
+          program_keys().read(p, s.program);
+          try {
+            s.program.validate();
+          } catch (const std::invalid_argument& e) {
+            p.fail("", e.what());
+          }
+        },
+        [](std::ostream& os, const ReferenceSettings& s, int indent) {
+          os << std::string(static_cast<std::size_t>(indent), ' ') << "program:\n";
+          program_keys().write(os, s.program, indent + 2);
+        },
+        {{"program", "mapping", "—", "required", "below", "the set-point program"}});
+    KeyTable<control::PrefilterConfig> prefilter;  // its period_s is the loop's, not a key
+    prefilter.number("prefilter_time_constant_s", &control::PrefilterConfig::time_constant_s, Range::non_negative(),
+                     "s", "first-order set-point prefilter, seed §5.1.1")
+        .default_means("off");
+    k.merge(&ReferenceSettings::prefilter, prefilter);
+    return k;
+  }();
+  return t;
+}
+
+std::vector<KeyRow> program_rows() { return program_keys().rows(); }
+
 ReferenceSettings parse_reference(const YamlSection& r, double period_s) {
   ReferenceSettings s;
-  s.program = parse_program(r.section("program"));
+  reference_keys().read(r, s);
   s.prefilter.period_s = period_s;
-  s.prefilter.time_constant_s = r.number_or("prefilter_time_constant_s", 0.0, Range::non_negative());
-  r.finish();
   return s;
 }
 
-void describe_reference(std::ostream& os, const control::ReferenceProgramConfig& c,
+void describe_reference(std::ostream& os, const control::ReferenceProgramConfig& program,
                         const control::PrefilterConfig& prefilter) {
-  using control::ProgramKind;
-  os << "reference:\n  program:\n    kind: " << control::to_string(c.kind) << "\n    offset: " << c.offset << "\n";
-  if (c.kind != ProgramKind::constant && c.kind != ProgramKind::staircase && c.kind != ProgramKind::propeller)
-    os << "    amplitude: " << c.amplitude << "\n";
-  os << "    start_s: " << c.start_s << "\n";
-  switch (c.kind) {
-    case ProgramKind::square:
-    case ProgramKind::sine:
-    case ProgramKind::ramp:
-    case ProgramKind::chirp: os << "    period_s: " << c.period_s << "\n"; break;
-    case ProgramKind::staircase:
-      os << "    period_s: " << c.period_s << "\n    levels: [";
-      for (int i = 0; i < c.n_levels; ++i) os << (i ? ", " : "") << c.levels[static_cast<std::size_t>(i)];
-      os << "]\n";
-      break;
-    default: break;
-  }
-  if (c.kind == ProgramKind::prbs) os << "    hold_s: " << c.hold_s << "\n    seed: " << c.seed << "\n";
-  if (c.kind == ProgramKind::chirp) os << "    f0_hz: " << c.f0_hz << "\n    f1_hz: " << c.f1_hz << "\n";
-  if (c.kind == ProgramKind::propeller) os << "    k_nm_per_rpm2: " << c.propeller_k << "\n";
-  os << "  prefilter_time_constant_s: " << prefilter.time_constant_s << "\n";
+  ReferenceSettings s;
+  s.program = program;
+  s.prefilter = prefilter;
+  os << "reference:\n";
+  reference_keys().write(os, s, 2);
 }
 
 }  // namespace cmracd::config

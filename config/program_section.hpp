@@ -4,6 +4,9 @@
 //     program: {kind: square, offset: 35, amplitude: 5, period_s: 400}
 //     prefilter_time_constant_s: 5
 #include <ostream>
+#include <vector>
+
+#include "config/key_table.hpp"
 
 #include "control/common/prefilter.hpp"
 #include "control/common/reference_program.hpp"
@@ -14,8 +17,12 @@ class YamlSection;
 
 struct ReferenceSettings {
   control::ReferenceProgramConfig program{};
-  control::PrefilterConfig prefilter{};
+  control::PrefilterConfig prefilter{};  // its period is the loop's
 };
+
+// The section's keys and the program's (the docs tables).
+const KeyTable<ReferenceSettings>& reference_keys();
+std::vector<KeyRow> program_rows();
 
 ReferenceSettings parse_reference(const YamlSection& reference, double period_s);
 

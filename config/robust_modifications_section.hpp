@@ -1,12 +1,12 @@
 #pragma once
-// What the first- and the second-order laws read alike (one vocabulary,
-// docs/configuration_controller.md), read and written in one place:
-// `plant.gain_sign`, and under `controller.robust:` the `saturation:` choice
-// and the `leakage:` and `dead_zone:` mappings (control/common/robust_modifications.hpp).
+// The keys the first- and the second-order laws share (one vocabulary,
+// docs/configuration_controller.md), declared once: `plant.gain_sign`,
+// `scaling:`, and under `controller.robust:` gamma, the adaptation period,
+// `bounds:`, `leakage:`, `dead_zone:` and `saturation:`
+// (control/common/robust_modifications.hpp).
 //
 //   leakage: {kind: sigma, rate: 1.0e-4, prior: [...]}   # kind none: no other keys
 //   dead_zone: {absolute: 0.01, normalized: 0}
-#include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -21,51 +21,13 @@
 
 namespace cmracd::config {
 
-inline const char* to_string(control::LeakageKind k) {
-  switch (k) {
-    case control::LeakageKind::none: return "none";
-    case control::LeakageKind::sigma: return "sigma";
-    case control::LeakageKind::e_modification: return "e_modification";
-  }
-  return "?";
-}
-
-inline std::vector<std::pair<std::string, control::LeakageKind>> leakage_kinds() {
-  return {{"none", control::LeakageKind::none},
-          {"sigma", control::LeakageKind::sigma},
-          {"e_modification", control::LeakageKind::e_modification}};
-}
-
-// The value of the word `key` among `options` (required, or absent: nullopt).
-template <class E>
-std::optional<E> choose(const YamlSection& s, const std::string& key, const std::vector<std::pair<std::string, E>>& options,
-                        Presence presence) {
-  if (presence != Presence::required && !s.has(key)) return std::nullopt;
-  std::vector<std::string> words;
-  for (const auto& o : options) words.push_back(o.first);
-  const std::string w = s.choice(key, words);
-  for (const auto& o : options)
-    if (o.first == w) return o.second;
-  return std::nullopt;
-}
-
-// `plant.gain_sign` (default +1); the earlier spelling b_sign is refused.
-inline int parse_gain_sign(const YamlSection& plant) {
-  plant.refuse_renamed("b_sign", "plant.gain_sign");
-  const long sign = plant.integer_or("gain_sign", 1, -1, 1);
-  if (sign == 0)
-    plant.fail("gain_sign", "must be +1 or -1 (the known sign of the plant's high-frequency gain: b_p of seed "
-                            "eq. 2.4, k_p of eq. 2.27)");
-  return static_cast<int>(sign);
-}
-
-inline const char* to_string(control::SaturationHandling s) {
-  switch (s) {
-    case control::SaturationHandling::adapt: return "adapt";
-    case control::SaturationHandling::freeze: return "freeze";
-    case control::SaturationHandling::freeze_unless_sign_certain: return "freeze_unless_sign_certain";
-  }
-  return "?";
+// The YAML words of the leakage kinds.
+inline const std::vector<std::pair<std::string, control::LeakageKind>>& leakage_kinds() {
+  static const std::vector<std::pair<std::string, control::LeakageKind>> kinds = {
+      {"none", control::LeakageKind::none},
+      {"sigma", control::LeakageKind::sigma},
+      {"e_modification", control::LeakageKind::e_modification}};
+  return kinds;
 }
 
 // `plant.gain_sign` (default +1) in either order's plant: mapping; the
@@ -102,25 +64,6 @@ inline KeyTable<control::SignalScaling> scaling_keys() {
   return k;
 }
 
-// `scaling: {output_min, output_max, input_min, input_max}` (required by the
-// robust forms). Its rules (max > min; minima 0 without an offset) are the
-// laws' own (control::check_scaling_rules), reported at their key by check_law.
-inline control::SignalScaling parse_law_scaling(const YamlSection& controller) {
-  const YamlSection s = controller.section("scaling");
-  control::SignalScaling out;
-  out.output.min = s.number("output_min", Range::any());
-  out.output.max = s.number("output_max", Range::any());
-  out.input.min = s.number("input_min", Range::any());
-  out.input.max = s.number("input_max", Range::any());
-  s.finish();
-  return out;
-}
-
-inline void describe_scaling(std::ostream& os, const control::SignalScaling& sc) {
-  os << "  scaling: {output_min: " << sc.output.min << ", output_max: " << sc.output.max
-     << ", input_min: " << sc.input.min << ", input_max: " << sc.input.max << "}\n";
-}
-
 // `robust.bounds: {lower: [...], upper: [...]}`, both given. Their rules are
 // the laws' (control::check_bounds_rules, reported at the key by check_law).
 template <int N>
@@ -155,7 +98,9 @@ void add_leakage_key(KeyTable<S>& k, const std::string& default_text, const std:
         const auto l = s.section_if("leakage");
         if (!l) return;
         control::Leakage<N> leakage;
-        leakage.kind = *choose(*l, "kind", leakage_kinds(), Presence::required);
+        const std::string kind = l->choice("kind", {"none", "sigma", "e_modification"});
+        for (const auto& [word, value] : leakage_kinds())
+          if (word == kind) leakage.kind = value;
         // rate and prior mean nothing without leakage: with kind none they are unknown keys.
         if (leakage.kind != control::LeakageKind::none) {
           leakage.rate = l->number("rate", Range::open(0.0, 1.0));
@@ -167,7 +112,10 @@ void add_leakage_key(KeyTable<S>& k, const std::string& default_text, const std:
         if constexpr (has_start) v.leakage_towards_start = !l->has("prior");
       },
       [](std::ostream& os, const S& v, int indent) {
-        os << std::string(static_cast<std::size_t>(indent), ' ') << "leakage: {kind: " << to_string(v.leakage.kind);
+        std::string kind;
+        for (const auto& [word, value] : leakage_kinds())
+          if (value == v.leakage.kind) kind = word;
+        os << std::string(static_cast<std::size_t>(indent), ' ') << "leakage: {kind: " << kind;
         if (v.leakage.kind != control::LeakageKind::none) {
           os << ", rate: " << v.leakage.rate;
           bool prior = true;
