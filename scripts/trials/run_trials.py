@@ -117,6 +117,10 @@ def main():
                 pool.shutdown(cancel_futures=True)
                 sys.exit(f"run_trials: {e}")
     elapsed = time.monotonic() - start
+    # In the plan's order, not the order the runs finished in: the report's
+    # lists must not change between two runs of the same commit.
+    order = {id(r): i for i, r in enumerate(runs)}
+    results.sort(key=lambda res: order.get(id(res["run"]), len(runs)))
     print(f"run_trials: {len(results)} runs in {elapsed:.1f} s")
     path = results_report.write(plan, results, a.docs, elapsed, a.plan)
     print(f"run_trials: wrote {path}")
