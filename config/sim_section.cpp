@@ -209,13 +209,24 @@ void optional_key(KeyTable<sim::SimDriverConfig>& k, const std::string& name, st
       {std::move(row)});
 }
 
+// A digital channel of the bench for the supervisor: read over the sim's
+// own (`digital`) when written, written back when present.
 template <class Channel>
-std::function<void(std::ostream&, const Channel&, int)> channel_writer(const std::string& name,
-                                                                       const KeyTable<Channel>& keys) {
-  return [name, &keys](std::ostream& os, const Channel& c, int indent) {
-    os << std::string(static_cast<std::size_t>(indent), ' ') << name << ":\n";
-    keys.write(os, c, indent + 2);
-  };
+void optional_channel_key(KeyTable<sim::SimDriverConfig>& k, const std::string& name,
+                          std::optional<Channel> sim::SimDriverConfig::*field, const KeyTable<Channel>& keys,
+                          Channel digital, const std::string& allowed, const std::string& meaning) {
+  optional_key<Channel>(
+      k, name, field,
+      [&keys, digital](const YamlSection& s, std::optional<Channel>& c) {
+        Channel channel = c.value_or(digital);
+        keys.read(s, channel, Over::preset);
+        c = channel;
+      },
+      [name, &keys](std::ostream& os, const Channel& c, int indent) {
+        os << std::string(static_cast<std::size_t>(indent), ' ') << name << ":\n";
+        keys.write(os, c, indent + 2);
+      },
+      {name, "mapping", "—", "none", allowed, meaning});
 }
 
 }  // namespace
@@ -263,24 +274,11 @@ const KeyTable<sim::SimDriverConfig>& sim_keys() {
         .about("the actuator channel (output 0)")
         .allowed("an output channel");
     // The bench's digital channels for the supervisor (e-stop in, watchdog out): optional.
-    optional_key<hal::InputChannelConfig>(
-        k, "estop", &C::estop,
-        [](const YamlSection& s, std::optional<hal::InputChannelConfig>& c) {
-          hal::InputChannelConfig estop = c.value_or(sim::SimDriver::digital_input("estop"));
-          input_channel_keys().read(s, estop, Over::preset);
-          c = estop;
-        },
-        channel_writer("estop", input_channel_keys()),
-        {"estop", "mapping", "—", "none", "an input channel", "the e-stop input (0/1) for the supervisor"});
-    optional_key<hal::OutputChannelConfig>(
-        k, "watchdog", &C::watchdog,
-        [](const YamlSection& s, std::optional<hal::OutputChannelConfig>& c) {
-          hal::OutputChannelConfig watchdog = c.value_or(sim::SimDriver::digital_output("watchdog"));
-          output_channel_keys().read(s, watchdog, Over::preset);
-          c = watchdog;
-        },
-        channel_writer("watchdog", output_channel_keys()),
-        {"watchdog", "mapping", "—", "none", "an output channel", "the hardware-watchdog output for the supervisor"});
+    optional_channel_key(k, "estop", &C::estop, input_channel_keys(), sim::SimDriver::digital_input("estop"),
+                         "an input channel", "the e-stop input (0/1) for the supervisor");
+    optional_channel_key(k, "watchdog", &C::watchdog, output_channel_keys(),
+                         sim::SimDriver::digital_output("watchdog"), "an output channel",
+                         "the hardware-watchdog output for the supervisor");
     for (const auto& [name, field, meaning] :
          {std::tuple{"actuator_transducer", &C::actuator_transducer,
                      "the physics raw → plant input, if it differs from the command's calibration"},
