@@ -1,7 +1,7 @@
 #pragma once
-// Internal to the hal: section (config/hal_section*.cpp, channel_section.cpp,
-// sim_*_section.cpp): read helpers the generic YamlSection does not offer,
-// and the bridge from hal/'s own validation to a ConfigError.
+// Internal to the hal: section (config/hal_section.cpp, sim_section.cpp,
+// socketcan_section.cpp): the bridge from hal/'s own validation to a
+// ConfigError.
 //
 // hal/ validates its structs itself and names the broken field as a dotted
 // path through the struct ("sim.plant.arx.b[0]", hal/config_error.hpp). The

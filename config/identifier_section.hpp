@@ -15,7 +15,8 @@
 //     instruments: external       # riv: external | auxiliary_estimates
 //     sl: {alpha: 1, beta: 1}     # sl
 //
-// describe_identifier() writes the resolved values in the same layout, so the
+// One declaration per key (identifier_section.cpp) reads it, and
+// describe_identifier() writes the resolved values with the same, so the
 // output of --check-config parses back to the same configuration (a
 // structured prior is written out as its matrix).
 #include <ostream>
