@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "config/exact_numbers.hpp"
@@ -102,10 +103,7 @@ KeyTable<control::FirstOrderLawConfig<HasOffset>> law_keys() {
          // (bounds: given replaces both ends); the default theta0 (zeros) is
          // projected into the bounds (k = 1e-12 by default: a cold start).
          const double k_sign = (law.reference_model.b_m > 0.0 ? 1.0 : -1.0) * static_cast<double>(law.plant.gain_sign);
-         if (k_sign < 0.0) {
-           law.bounds.lower(control::kGain) = -law.bounds.upper(control::kGain);
-           law.bounds.upper(control::kGain) = -L::default_bounds().lower(control::kGain);
-         }
+         if (k_sign < 0.0) mirror_gain_bound(law.bounds, control::kGain);
          if (const auto r = c.section_if("robust")) robust_keys_first_order<HasOffset>().read(*r, law);
          if (!c.has("theta0")) law.theta0 = law.theta0.cwiseMax(law.bounds.lower).cwiseMin(law.bounds.upper);
        },
@@ -211,9 +209,24 @@ control::FirstOrderReferenceModel reference_model_of(const YamlSection& c, doubl
   return rm.first;
 }
 
+// The direct law's configuration: MRAC-1's is the whole, CMRAC-1's its `law`.
+template <class C>
+const auto& direct_law_of(const C& c) {
+  if constexpr (requires { c.law; }) return c.law;
+  else return c;
+}
+
+// The law's table: MRAC-1's for its configuration, CMRAC-1's for its.
 template <bool HasOffset>
-void describe_order(std::ostream& os) {
-  os << "  order: 1\n  offset: " << (HasOffset ? "true" : "false") << "\n";
+const auto& keys_of(const control::FirstOrderLawConfig<HasOffset>&) { return mrac_keys<HasOffset>(); }
+template <bool HasOffset>
+const auto& keys_of(const control::CmracFirstOrderConfig<HasOffset>&) { return cmrac_keys<HasOffset>(); }
+
+template <class C>
+void describe_first_order(std::ostream& os, const C& c) {
+  using Law = std::decay_t<decltype(direct_law_of(c))>;
+  os << "  order: 1\n  offset: " << (Law::kN == 3 ? "true" : "false") << "\n";
+  keys_of(c).write(os, c, 2);
 }
 
 }  // namespace
@@ -262,21 +275,9 @@ template control::FirstOrderLawConfig<true> parse_mrac_first_order<true>(const Y
 template control::CmracFirstOrderConfig<false> parse_cmrac_first_order<false>(const YamlSection&, double);
 template control::CmracFirstOrderConfig<true> parse_cmrac_first_order<true>(const YamlSection&, double);
 
-void describe_law(std::ostream& os, const control::FirstOrderLawConfig<false>& c) {
-  describe_order<false>(os);
-  mrac_keys<false>().write(os, c, 2);
-}
-void describe_law(std::ostream& os, const control::FirstOrderLawConfig<true>& c) {
-  describe_order<true>(os);
-  mrac_keys<true>().write(os, c, 2);
-}
-void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<false>& c) {
-  describe_order<false>(os);
-  cmrac_keys<false>().write(os, c, 2);
-}
-void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<true>& c) {
-  describe_order<true>(os);
-  cmrac_keys<true>().write(os, c, 2);
-}
+void describe_law(std::ostream& os, const control::FirstOrderLawConfig<false>& c) { describe_first_order(os, c); }
+void describe_law(std::ostream& os, const control::FirstOrderLawConfig<true>& c) { describe_first_order(os, c); }
+void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<false>& c) { describe_first_order(os, c); }
+void describe_law(std::ostream& os, const control::CmracFirstOrderConfig<true>& c) { describe_first_order(os, c); }
 
 }  // namespace cmracd::config

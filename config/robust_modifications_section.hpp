@@ -78,6 +78,15 @@ KeyTable<control::ParameterBox<N>> bounds_keys(const std::string& units, const s
   return k;
 }
 
+// The laws' default boxes keep k > 0; when sgn(k*) = -1 the default is
+// their mirror image on k (both orders, before robust.bounds is read over it).
+template <int N>
+void mirror_gain_bound(control::ParameterBox<N>& box, int k) {
+  const double lower = box.lower(k);
+  box.lower(k) = -box.upper(k);
+  box.upper(k) = -lower;
+}
+
 // What the docs say of the robust keys where the orders differ.
 struct RobustKeyDocs {
   std::string gamma_meaning;
