@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "daemon/monotonic_ns.hpp"
+
 namespace cmracd::daemon {
 
 LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, std::int64_t ticks,
@@ -12,6 +14,8 @@ LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, st
   const auto period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
   std::int64_t start_ns = clock.now_ns() + period_ns;  // first tick one period from now
   double latency_sum = 0.0;
+  op::TimingFigures timing;
+  timing.period_s = period_s;
   std::int64_t k = 0;
   while (k < ticks) {
     if (stop && stop->load(std::memory_order_relaxed)) break;
@@ -33,9 +37,25 @@ LoopStats run_loop(TickPipeline& pipeline, LoopClock& clock, double period_s, st
       st.skipped_ticks += missed;
       k += missed;
     }
-    pipeline.tick(k, missed);
+    if (pipeline.has_operator()) {
+      // The operator interface's figures: this tick's latency and run time.
+      const std::int64_t began = monotonic_ns();
+      pipeline.tick(k, missed);
+      const std::int64_t work = monotonic_ns() - began;
+      timing.last_latency_ns = latency;
+      timing.max_latency_ns = st.max_latency_ns;
+      timing.mean_latency_ns = latency_sum / static_cast<double>(st.ticks + 1);
+      timing.overruns = st.overruns;
+      timing.skipped_ticks = st.skipped_ticks;
+      timing.last_tick_work_ns = work;
+      if (work > timing.max_tick_work_ns) timing.max_tick_work_ns = work;
+      pipeline.publish_status(timing);
+    } else {
+      pipeline.tick(k, missed);
+    }
     ++st.ticks;
     ++k;
+    if (pipeline.end_requested()) break;  // an accepted reload: the orderly stop, then the new profile
   }
   st.next_tick = k;
   st.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

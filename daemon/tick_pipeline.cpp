@@ -55,13 +55,15 @@ TickPipeline::TickPipeline(const PipelineConfig& config, hal::HalDriver& hal, Co
   if (config_.actuator_output >= hal.output_count()) throw std::invalid_argument("actuator output channel out of range");
   output_state_.u_prev = config_.safe_output;
   u_applied_prev_ = config_.safe_output;
+  selected_ = &controller_;
+  events_ = events;
   record_.r = record_.y = kNaN;  // a stop before the first tick logs no made-up measurement
 }
 
 TickPipeline::Commanded TickPipeline::control(const supervisor::Plan& plan, const supervisor::InputVerdict& in,
                                               double r) {
   Commanded c;
-  ControllerSlot& law = plan.drive == supervisor::Drive::fallback ? *fallback_ : controller_;
+  ControllerSlot& law = plan.drive == supervisor::Drive::fallback ? *fallback_ : *selected_;
   if (plan.reseat) {
     // Re-seated at the operating point: the applied value and the measured
     // output (docs/supervisor.md, "Re-entry"); the rate limit goes on from there.
@@ -72,7 +74,7 @@ TickPipeline::Commanded TickPipeline::control(const supervisor::Plan& plan, cons
     output_state_.u_prev = u_applied_prev_;
     supervisor_.reseated();
   }
-  const control::ControlInput ci{r, in.y, u_applied_prev_, limited_prev_, plan.adapt};
+  const control::ControlInput ci{r, in.y, u_applied_prev_, limited_prev_, plan.adapt, !frozen_};
   c.u_command = law.step(ci);
   c.conditioned = control::condition(config_.output, output_state_, c.u_command);
   c.drove = plan.drive;
@@ -98,6 +100,7 @@ void TickPipeline::write(double t, double dt, double u) {
 void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
   const double t = static_cast<double>(k) * config_.period_s;
   const double dt = static_cast<double>(missed + 1) * config_.period_s;
+  k_ = k;
   supervisor_.begin_tick(k, t, missed);
 
   // read -> check inputs
@@ -105,11 +108,17 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
   const hal::HalStatus status = hal_.read(t, dt);
   const bool transfer_failed = hal_.counters().transfer_failures != failures_before;
   const supervisor::InputVerdict in = supervisor_.check_inputs(hal_, status, transfer_failed);
+  // The operator's commands, at this tick boundary (after the read: a
+  // set-point ramp starts from the present measurement's tick).
+  if (port_) apply_operator_commands(k, in.y);
 
   // reference
-  const supervisor::Plan plan = supervisor_.plan();
+  supervisor::Plan plan = supervisor_.plan();
+  if (frozen_) plan.adapt = false;
   const double speed = config_.speed_input ? hal_.input(*config_.speed_input).value : 0.0;
-  const double setpoint = control::program_value(config_.program, program_state_, t, speed);
+  double setpoint = control::program_value(config_.program, program_state_, t - program_t0_, speed);
+  if (operator_sp_.active) setpoint = operator_setpoint(setpoint, dt);
+  setpoint_ = setpoint;
   if (!started_) {
     prefilter_state_ = prefilter_.steady_state(setpoint);
     started_ = true;
@@ -123,12 +132,14 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
   // control -> output chain -> supervise
   Commanded c{kNaN, {}, supervisor::Drive::none};
   if (plan.drive != supervisor::Drive::none && in.usable) c = control(plan, in, r);
-  supervisor_.check_control(controller_.telemetry(), c.u_command, c.conditioned, c.drove);
+  supervisor_.check_control(selected_->telemetry(), c.u_command, c.conditioned, c.drove);
   // A control fault raised just now may hand the actuator to the fallback in this very tick.
-  const supervisor::Plan after = supervisor_.plan();
+  supervisor::Plan after = supervisor_.plan();
+  if (frozen_) after.adapt = false;
   if (after.drive == supervisor::Drive::fallback && c.drove != supervisor::Drive::fallback && in.usable)
     c = control(after, in, r);
   const bool drove = c.drove != supervisor::Drive::none;
+  driving_ = static_cast<int>(c.drove);
   const double u = supervisor_.output(drove ? c.conditioned.u : kNaN, u_applied_prev_, dt);
   output_state_.u_prev = u;
   limited_prev_ = !drove || c.conditioned.limited() || supervisor_.overriding_command() || u != c.conditioned.u;
@@ -139,13 +150,15 @@ void TickPipeline::tick(std::int64_t k, std::int64_t missed) {
   // telemetry
   if (supervisor_.active_faults() != 0) ++fault_ticks_;
   record(t, r, in.y, c, in.usable);
-  const auto& tm = controller_.telemetry();
+  const auto& tm = selected_->telemetry();
   summary_.add(t, setpoint, in.y, record_.e_c, c.conditioned.limited(), tm.theta.data(), tm.n_theta);
   summary_.add_actuation(t, record_.u);
   if (c.drove == supervisor::Drive::primary) {
     summary_.add_indirect(tm.indirect);
     if (tm.flags & control::kPlantChangeDetected) summary_.add_plant_change(t);
   }
+  if (exports_ && (save_requested_ || (save_period_ticks_ > 0 && k > 0 && k % save_period_ticks_ == 0)))
+    save_requested_ = !exports_->offer(controller_, static_cast<std::uint64_t>(k)) && save_requested_;
   if (log_ && k % config_.log_decimation == 0) {
     if (config_.lossless_log)
       while (log_->full() && !(config_.stop && config_.stop->load(std::memory_order_relaxed))) std::this_thread::yield();
@@ -159,7 +172,7 @@ void TickPipeline::record(double t, double r, double y, const Commanded& c, bool
   record_.y = y;
   record_.u = hal_.output(config_.actuator_output).applied;
   record_.y_true = truth_ ? truth_->y_true : kNaN;
-  fill_from_controller(record_, controller_.telemetry());
+  fill_from_controller(record_, selected_->telemetry());
   if (c.drove == supervisor::Drive::fallback) record_.u_command = c.u_command;
   if (!usable) record_.e_c = kNaN;
   record_.saturated = c.conditioned.saturated;

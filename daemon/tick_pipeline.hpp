@@ -18,7 +18,9 @@
 #include "control/common/output_chain.hpp"
 #include "control/common/prefilter.hpp"
 #include "control/common/reference_program.hpp"
+#include "daemon/adaptation_export.hpp"
 #include "daemon/controller_slot.hpp"
+#include "daemon/operator/loop_port.hpp"
 #include "daemon/run_summary.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "daemon/supervisor/supervisor.hpp"
@@ -78,6 +80,19 @@ class TickPipeline {
   // Ticks with any fault active.
   std::uint64_t fault_ticks() const { return fault_ticks_; }
   const TelemetryRecord& last_record() const { return record_; }
+
+  // The operator interface (daemon/tick_operator.cpp). Attached before the
+  // first tick; both may be null. Commands are applied at the start of each
+  // tick; the status is published by publish_status() after it.
+  // `save_period_ticks` (0: never) offers the adapted state to `exports`
+  // periodically; SaveParameters offers it at once.
+  void attach_operator(op::LoopPort* port, AdaptationExport* exports, std::int64_t save_period_ticks);
+  void publish_status(const op::TimingFigures& timing);
+  // The run should end at this tick boundary (an accepted reload).
+  bool end_requested() const { return end_requested_; }
+  bool has_operator() const { return port_ != nullptr; }
+  // The controller the operator selected (0: the profile's, 1: supervisor.fallback).
+  const ControllerSlot& selected_controller() const { return *selected_; }
   const supervisor::Supervisor& supervisor() const { return supervisor_; }
   supervisor::Supervisor& supervisor() { return supervisor_; }
 
@@ -90,6 +105,10 @@ class TickPipeline {
   // The control and output-chain stages with the controller the plan names.
   Commanded control(const supervisor::Plan& plan, const supervisor::InputVerdict& in, double r);
   void write(double t, double dt, double u);
+  // Operator commands (daemon/tick_operator.cpp).
+  void apply_operator_commands(std::int64_t k, double y);
+  bool apply(const op::LoopCommand& c, double y, op::LoopReply& reply);
+  double operator_setpoint(double program_setpoint, double dt);
   void record(double t, double r, double y, const Commanded& c, bool usable);
 
   PipelineConfig config_;
@@ -109,6 +128,24 @@ class TickPipeline {
   bool started_ = false;
   std::uint64_t fault_ticks_ = 0;
   TelemetryRecord record_{};
+  // The operator's part (all preallocated; plain values).
+  ControllerSlot* selected_ = nullptr;  // the profile's controller or, switched, the fallback
+  op::LoopPort* port_ = nullptr;
+  AdaptationExport* exports_ = nullptr;
+  std::int64_t save_period_ticks_ = 0;
+  bool save_requested_ = false;
+  bool frozen_ = false;
+  bool end_requested_ = false;
+  struct OperatorSetpoint {
+    bool active = false;
+    double value = 0.0, target = 0.0, rate_per_s = 0.0;  // rate 0: a step
+  } operator_sp_;
+  double program_t0_ = 0.0;  // a program set by the operator runs from its own t = 0
+  double setpoint_ = 0.0;    // this tick's set-point, before the prefilter
+  std::uint64_t commands_applied_ = 0, commands_refused_ = 0;
+  std::int64_t k_ = 0;
+  int driving_ = 0;  // 0 none, 1 the selected controller, 2 the fallback (this tick)
+  SpscRing<supervisor::Event>* events_ = nullptr;
   RunSummary summary_;
 };
 

@@ -18,6 +18,11 @@ struct ControlInput {
   double u_applied_prev = 0.0;     // actuator value applied over (t-1, t]
   bool actuator_limited_prev = false;  // that value was saturated or rate-limited
   bool adaptation_enabled = true;  // false: hold parameters (operator freeze command)
+  // false: hold the identifier's estimates too (the operator's Freeze). The
+  // second-order CMRAC holds them whenever adaptation is off; the first
+  // order identifies on through the supervisor's short holds (refill,
+  // blend) and stops only for this.
+  bool identification_enabled = true;
 };
 
 // A tick whose y, r or applied value is not finite would poison every filter

@@ -220,7 +220,7 @@ double CmracFirstOrder<HasOffset>::step(State& s, const ControlInput& in) const 
   // 3. Identifier update with y(t).
   bool b_at_bound = false;
   t.e_i = 0.0;
-  if (have_previous) {
+  if (have_previous && in.identification_enabled) {
     const auto alarms_before = identifier_.change(s.identifier).alarms;
     const ident::UpdateResult r = identifier_.update(s.identifier, units.output(in.y));
     if (identifier_.change(s.identifier).alarms != alarms_before) t.flags |= kPlantChangeDetected;

@@ -100,9 +100,22 @@ class Supervisor {
 
   // Applied at once (call at a tick boundary). False: refused in this state.
   bool command(Command c);
+  // The operator switched the driving controller: while running, the new one
+  // re-enters as after a hold (re-seated at the operating point, adaptation
+  // refilled, the command blended), so the switch is bumpless.
+  void request_reentry() {
+    if (state_ == State::running) reenter();
+  }
+  // The operator reset the adaptation: the driving law restarts from its
+  // initial parameters at its next re-seat (now while running, else at the arm).
+  void request_reset() {
+    reset_pending_ = true;
+    if (state_ == State::running) reenter();
+  }
 
   State state() const { return state_; }
   std::uint32_t active_faults() const { return active_; }
+  std::uint32_t latched_faults() const { return latched_; }
   bool ever_latched() const { return tally_.latched_raised > 0; }
   const FaultTally& tally() const { return tally_; }
   std::int64_t missed_deadlines() const { return missed_total_; }
