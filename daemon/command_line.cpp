@@ -9,15 +9,22 @@ namespace cmracd::daemon {
 
 const char* usage_text() {
   return "usage: cmracd --config FILE [--set key.path=value ...] [--clock real|virtual]\n"
-         "              [--duration S] [--log FILE] [--summary FILE] [--check-config]\n"
+         "              [--duration S] [--log FILE] [--summary FILE] [--socket PATH]\n"
+         "              [--state-dir DIR] [--save-period S] [--check-config]\n"
          "  --config FILE     YAML profile (config/profiles/*.yaml)\n"
          "  --set K=V         override one key of the profile (repeatable), e.g. --set loop.period_s=0.001\n"
          "  --clock C         real (default: absolute clock_nanosleep deadlines) or virtual (no sleeping)\n"
          "  --duration S      run S seconds of loop time (a decimal number, at least one loop period),\n"
-         "                    then stop (required with --clock virtual)\n"
+         "                    then stop (required with --clock virtual; without it the real clock\n"
+         "                    runs until SIGTERM or SIGINT)\n"
          "  --log FILE        write the CSV log (t, r, ym, y, u, ...) to FILE\n"
          "  --summary FILE    also write the run summary as JSON to FILE\n"
+         "  --socket PATH     serve the operator interface (cmracctl, varlink JSON) on this AF_UNIX socket\n"
+         "  --state-dir DIR   keep the adapted parameters in DIR/adaptation.json: restored at the start\n"
+         "                    when they match the profile, saved every --save-period and at the stop\n"
+         "  --save-period S   seconds between periodic saves (default 60; 0: only at the stop and on request)\n"
          "  --check-config    validate, print the resolved profile and exit\n"
+         "SIGHUP reloads the profile (applied only while disarmed; a bad one is refused, the old one runs on)\n"
          "  --help, --version\n"
          "exit codes: 0 done (or stopped by SIGTERM/SIGINT), 1 could not run, 2 bad configuration or\n"
          "  arguments, 3 a fault was raised (or the safe state was not confirmed), 4 data lost,\n"
@@ -106,6 +113,17 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       c.duration_s = parse_duration(value(i, a));
     } else if (a == "--log") c.log_file = value(i, a);
     else if (a == "--summary") c.summary_file = value(i, a);
+    else if (a == "--socket") {
+      c.socket_path = value(i, a);
+      if (c.socket_path.empty()) throw UsageError("--socket needs a path");
+    } else if (a == "--state-dir") {
+      c.state_dir = value(i, a);
+      if (c.state_dir.empty()) throw UsageError("--state-dir needs a directory");
+    } else if (a == "--save-period") {
+      const std::string v = value(i, a);
+      if (!decimal_number(v)) throw UsageError("--save-period must be a decimal number of seconds >= 0, got '" + v + "'");
+      c.save_period_s = std::strtod(v.c_str(), nullptr);
+    }
     else if (a == "--check-config") c.check_config = true;
     else if (a == "--help" || a == "-h") c.help = true;
     else if (a == "--version") c.version = true;

@@ -1,7 +1,8 @@
 #pragma once
 // The stable command line of DESIGN.md (scripts depend on it):
 //   cmracd --config FILE [--set key.path=value ...] [--clock real|virtual]
-//          [--duration S] [--log FILE] [--summary FILE] [--check-config]
+//          [--duration S] [--log FILE] [--summary FILE] [--socket PATH]
+//          [--state-dir DIR] [--save-period S] [--check-config]
 //          [--help] [--version]
 // Every flag but --set may be given once; a second one is refused (exit 2)
 // rather than silently taking the last.
@@ -20,6 +21,9 @@ struct CommandLine {
   std::optional<double> duration_s;
   std::string log_file;      // empty: no log
   std::string summary_file;  // empty: summary printed only
+  std::string socket_path;   // empty: no operator interface
+  std::string state_dir;     // empty: nothing saved or restored
+  double save_period_s = 60.0;
   bool check_config = false;
   bool help = false;
   bool version = false;

@@ -11,7 +11,7 @@ enum ExitCode : int {
   kExitConfig = 2,            // bad configuration or arguments (file, line, key path, rule)
   kExitFault = 3,             // a fault was raised during the run, it ended in FAULT, or the safe state was not confirmed
   kExitDataLost = 4,          // log rows or the summary were lost (I/O error, full ring on the real clock)
-  kExitUnexpectedSignal = 5,  // stopped by a signal that is no stop request (HUP, QUIT, USR1, USR2, ALRM)
+  kExitUnexpectedSignal = 5,  // stopped by a signal that is no stop request (QUIT, USR1, USR2, ALRM; HUP reloads)
 };
 
 struct RunOutcome {

@@ -1,17 +1,20 @@
 // cmracd: runs one profile's loop on the real or the virtual clock
 // (DESIGN.md "Command line"; the exit codes in daemon/exit_code.hpp; faults
 // during a run are states, not crashes; signals end it the orderly way of
-// daemon/stop_signals.hpp).
-#include <cmath>
-#include <cstdio>
+// daemon/stop_signals.hpp). On the real clock it is also the bench service
+// (docs/service.md): systemd notify and watchdog, the journal, the operator
+// socket, saved adaptation and SIGHUP's reload (daemon/service_run.hpp).
 #include <iostream>
+#include <memory>
 
 #include "config/config_error.hpp"
 #include "config/profile.hpp"
 #include "daemon/command_line.hpp"
+#include "daemon/daemon_log.hpp"
 #include "daemon/exit_code.hpp"
 #include "daemon/output_files.hpp"
 #include "daemon/profile_run.hpp"
+#include "daemon/service_run.hpp"
 #include "daemon/stop_signals.hpp"
 
 #ifndef CMRACD_VERSION
@@ -25,53 +28,40 @@ int run(const cmracd::daemon::CommandLine& cli) {
   // The daemon's own checks (channels against the driver, the supervisor's
   // bindings) run inside the loader, so that their errors are blamed on the
   // --set that caused them as the loader's are.
-  const config::Profile profile = config::load_profile(cli.config_file, cli.overrides,
-                                                       [](const config::Profile& p) { const daemon::ProfileRun check(p); });
-  daemon::check_duration(cli, profile.period_s);
-  daemon::ProfileRun run(profile);  // builds and checks every part before anything starts
+  auto profile = std::make_unique<config::Profile>(config::load_profile(
+      cli.config_file, cli.overrides, [](const config::Profile& p) { const daemon::ProfileRun check(p); }));
+  daemon::check_duration(cli, profile->period_s);
+  auto run = std::make_unique<daemon::ProfileRun>(*profile);  // builds and checks every part before anything starts
   if (cli.check_config) {
-    std::cout << config::describe(profile);
+    std::cout << config::describe(*profile);
     std::cout << "# configuration is valid\n";
     return 0;
   }
   // Opened before the run: an unwritable path or one file for both fails now,
   // not after an hour on the bench; the summary file appears whole or not at all.
   daemon::OutputFiles outputs = daemon::open_output_files(cli.log_file, cli.summary_file);
-  daemon::ProfileRunOptions options;
-  options.virtual_clock = cli.virtual_clock;
-  options.duration_s = cli.duration_s;
-  options.log_output = &outputs.log;
-  options.stop = &daemon::StopSignals::flag();
-  // An ActivationError or RealtimeError reaches main's handler: its message, exit code 1.
-  daemon::ProfileRunResult r = run.run(options);
-  const int signo = daemon::StopSignals::received();
-  r.supervisor.ended_by = r.stopped_by_signal && signo ? daemon::StopSignals::name(signo) : "duration";
-  r.supervisor.safe_state_confirmed = r.safe_state_confirmed;
-  if (r.stopped_by_signal && signo)
-    r.supervisor.stop_latency_s = 1e-9 * static_cast<double>(r.safe_written_at_ns - daemon::StopSignals::received_at_ns());
-  r.extra.supervisor = &r.supervisor;
-  r.extra.hal_counters = &r.hal_counters;
+  // The service's log: the real clock is a bench (journal or stderr); a
+  // virtual-clock simulation keeps its console to the summary alone.
+  const bool service = !cli.virtual_clock || !cli.socket_path.empty() || !cli.state_dir.empty();
+  std::shared_ptr<spdlog::logger> log = service ? daemon::make_daemon_logger(profile->name) : nullptr;
 
-  daemon::RunOutcome outcome;
-  outcome.faults = r.supervisor.went_wrong();
-  outcome.safe_state_confirmed = r.safe_state_confirmed;
-  const bool by_signal = r.stopped_by_signal && signo;
-  outcome.data_lost = r.extra.dropped_records > 0 || (by_signal && daemon::StopSignals::is_output_failure(signo)) ||
-                      (r.extra.log && (r.extra.log->rows_lost > 0 || r.extra.log->failed()));
-  outcome.unexpected_signal = by_signal && !daemon::StopSignals::is_request(signo);
-
-  std::cout << "cmracd: profile " << profile.name << ", " << (cli.virtual_clock ? "virtual" : "real") << " clock\n"
-            << r.summary.to_text(r.extra);
-  if (r.extra.log && r.extra.log->failed()) std::cerr << "cmracd: the log failed: " << r.extra.log->error << "\n";
-  if (outputs.summary.is_open()) {
-    const std::string err = outputs.summary.commit(r.summary.to_json(r.extra));
-    if (!err.empty()) {
-      std::cerr << "cmracd: " << err << "\n";
-      outcome.data_lost = true;
-    }
+  daemon::RunOutcome total;
+  for (int reloads = 0;; ++reloads) {
+    daemon::ServiceRun service_run(cli, *profile, *run, log, CMRACD_VERSION);
+    daemon::ServiceRunEnd end = service_run.run(outputs);
+    total.faults = total.faults || end.outcome.faults;
+    total.data_lost = total.data_lost || end.outcome.data_lost;
+    total.unexpected_signal = total.unexpected_signal || end.outcome.unexpected_signal;
+    total.safe_state_confirmed = end.outcome.safe_state_confirmed && (reloads == 0 || total.safe_state_confirmed);
+    if (!end.next_profile) break;
+    // SIGHUP's reload was accepted while disarmed: the old run has stopped
+    // the orderly way (safe value written and confirmed, log closed, state
+    // saved); the new profile starts, its log in a file of its own.
+    profile = std::move(end.next_profile);
+    run = std::make_unique<daemon::ProfileRun>(*profile);
+    outputs.log = daemon::open_output_files(daemon::reload_log_path(cli.log_file, reloads + 1), "").log;
   }
-  if (!std::cout.flush()) outcome.data_lost = true;
-  return daemon::exit_code(outcome);
+  return daemon::exit_code(total);
 }
 
 }  // namespace

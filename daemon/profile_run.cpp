@@ -5,6 +5,7 @@
 
 #include "daemon/command_line.hpp"
 #include "daemon/csv_log_writer.hpp"
+#include "daemon/event_logger.hpp"
 #include "daemon/loop_clock.hpp"
 #include "daemon/realtime_setup.hpp"
 #include "daemon/spsc_ring.hpp"
@@ -54,11 +55,16 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   // Supervisor events: drained into the summary after the run (a full ring drops and counts).
   SpscRing<supervisor::Event> events(kEventRingCapacity);
   TickPipeline pipeline(run_config, *bench_.driver, *controller_, fallback_.get(), ring.get(), &events, bench_.truth);
+  pipeline.attach_operator(options.port, options.exports, options.save_period_ticks);
+  std::unique_ptr<EventLogger> event_logger;
+  if (options.log) event_logger = std::make_unique<EventLogger>(events, options.log);
   // The writer thread blocks the stop signals (it inherits the mask): they
   // reach the loop thread, whose sleep they interrupt (stop_signals.hpp).
   StopSignals::block();
   if (writer) writer->start();
   StopSignals::unblock();
+  if (event_logger) event_logger->start();
+  if (options.on_active) options.on_active();
 
   const std::int64_t ticks = options.duration_s ? duration_ticks(*options.duration_s, profile_.period_s)
                                                  : std::numeric_limits<std::int64_t>::max();
@@ -74,6 +80,7 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
     } catch (const RealtimeError&) {
       bench_.driver->deactivate();
       if (writer) writer->stop();
+      if (event_logger) event_logger->stop();
       throw;
     }
   }
@@ -81,6 +88,7 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   // The orderly stop, however the loop ended: the safe value written and
   // logged, the driver's confirmation of it, then the log flushed and closed.
   result.stopped_by_signal = options.stop && options.stop->load();
+  result.reload_accepted = pipeline.end_requested();
   result.supervisor.final_state = pipeline.supervisor().state();  // what the run ended in, before the stop disarms
   result.stop_write = pipeline.stop(result.stats.next_tick, kStopLogWaitS);
   result.safe_written_at_ns = pipeline.stop_written_at_ns();
@@ -105,6 +113,10 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
   result.supervisor.tally = sup.tally();
   result.supervisor.active_at_end = sup.active_faults();
   result.supervisor.missed_deadlines = result.stats.skipped_ticks;
+  if (event_logger) {
+    event_logger->stop();  // logs what is left in the ring
+    result.supervisor.events = event_logger->take_events();
+  }
   supervisor::Event e;
   while (events.try_pop(e)) result.supervisor.events.push_back(e);
   result.supervisor.events_dropped = events.dropped();

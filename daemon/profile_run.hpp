@@ -8,17 +8,23 @@
 // the simulated-hour benchmark (bench/simulated_hour_bench.cpp) share it, so
 // the benchmark measures the daemon's own code path.
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "config/profile.hpp"
+#include "daemon/adaptation_export.hpp"
 #include "daemon/bench_factory.hpp"
 #include "daemon/loop_runner.hpp"
 #include "daemon/output_files.hpp"
 #include "daemon/run_summary.hpp"
 #include "daemon/supervisor/fault_report.hpp"
+
+namespace spdlog {
+class logger;
+}
 
 namespace cmracd::daemon {
 
@@ -32,6 +38,17 @@ struct ProfileRunOptions {
   // Raised (by a signal handler) to end the run: the loop's sleep is
   // interrupted and the orderly stop follows at once.
   const std::atomic<bool>* stop = nullptr;
+  // The service's parts (daemon mode; all optional). `port`: the operator
+  // interface's and the watchdog's end of the loop. `exports`: where the
+  // tick offers the adapted state, every `save_period_ticks` (0: only on
+  // request). `log`: the supervisor's events are logged as they happen
+  // (daemon/event_logger.hpp) instead of only collected for the summary.
+  // `on_active`: called once the HAL is active, before the first tick (READY=1).
+  op::LoopPort* port = nullptr;
+  AdaptationExport* exports = nullptr;
+  std::int64_t save_period_ticks = 0;
+  std::shared_ptr<spdlog::logger> log;
+  std::function<void()> on_active;
 };
 
 struct ProfileRunResult {
@@ -48,6 +65,7 @@ struct ProfileRunResult {
   // point it here (after any move of the result) to have it in the summary.
   supervisor::FaultReport supervisor;
   std::unique_ptr<LatencyHistogram> latency;  // real clock only
+  bool reload_accepted = false;  // the run ended for SIGHUP's new profile
 };
 
 // The HAL driver could not be activated; what() carries the driver's reason.
@@ -64,6 +82,10 @@ class ProfileRun {
   // Throws ActivationError, RealtimeError (real clock: loop.realtime refused),
   // or std::runtime_error when the log file cannot be opened.
   ProfileRunResult run(const ProfileRunOptions& options);
+
+  // The profile's controller: warm start before run(), adapted state after it.
+  ControllerSlot& controller() { return *controller_; }
+  const ControllerSlot* fallback() const { return fallback_.get(); }
 
  private:
   const config::Profile& profile_;

@@ -13,6 +13,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 std::atomic<int> g_signal{0};
 std::atomic<std::int64_t> g_received_ns{0};  // CLOCK_MONOTONIC of the first signal
+std::atomic<bool> g_reload{false};
 pthread_t g_loop_thread;
 
 // Blocked in worker threads: these are sent to the process, and must wake the loop.
@@ -31,6 +32,9 @@ extern "C" void on_stop_signal(int signo) {
   if (!pthread_equal(pthread_self(), g_loop_thread)) (void)pthread_kill(g_loop_thread, signo);
 }
 
+// SIGHUP: reload the profile (daemon/service_thread.cpp decides), never a stop.
+extern "C" void on_reload_signal(int) { g_reload.store(true); }
+
 sigset_t stop_set() {
   sigset_t set;
   sigemptyset(&set);
@@ -47,9 +51,14 @@ void StopSignals::install() {
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: the loop's sleep returns EINTR at once
   g_loop_thread = pthread_self();
-  for (const int s : kStopSignals) (void)sigaction(s, &sa, nullptr);
+  for (const int s : kStopSignals)
+    if (s != SIGHUP) (void)sigaction(s, &sa, nullptr);
   for (const int s : kOutputSignals) (void)sigaction(s, &sa, nullptr);
+  sa.sa_handler = on_reload_signal;
+  (void)sigaction(SIGHUP, &sa, nullptr);
 }
+
+bool StopSignals::take_reload_request() { return g_reload.exchange(false); }
 
 const std::atomic<bool>& StopSignals::flag() { return g_stop; }
 int StopSignals::received() { return g_signal.load(); }

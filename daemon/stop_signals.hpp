@@ -5,8 +5,10 @@
 // deadline); the loop thread writes the safe value, logs that row, flushes
 // and closes the log and writes the summary, which names the signal.
 //   TERM, INT               a request to stop (exit 0 when nothing else went wrong)
-//   HUP, QUIT, USR1, USR2,  not a request cmracd knows (yet): stop the same
-//   ALRM                    way, exit code 5 (kExitUnexpectedSignal)
+//   HUP                     not a stop: reload the profile (applied only while
+//                           disarmed; daemon/service_thread.hpp)
+//   QUIT, USR1, USR2, ALRM  not a request cmracd knows: stop the same way,
+//                           exit code 5 (kExitUnexpectedSignal)
 //   PIPE, XFSZ              an output failed (a closed pipe, the file size
 //                           limit): stop the same way, exit code 4
 //                           (kExitDataLost); the write itself returns EPIPE /
@@ -38,6 +40,8 @@ class StopSignals {
   static const char* name(int signo);
   // TERM and INT ask cmracd to stop; the others did not mean to.
   static bool is_request(int signo);
+  // SIGHUP arrived since the last call (the reload's request); clears it.
+  static bool take_reload_request();
   // PIPE and XFSZ: an output failed.
   static bool is_output_failure(int signo);
 };

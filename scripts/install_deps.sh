@@ -11,7 +11,9 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libsystemd-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  nlohmann-json3-dev        # the operator socket's JSON (daemon/operator/)
   python3 python3-yaml      # the trial plan's check (tests/e2e) reads YAML
+  systemd procps dpkg-dev file  # the unit's check (systemd-analyze; /bin/kill of ExecReload) and the .deb (dpkg-shlibdeps, file)
 )
 for option in "$@"; do
   case "$option" in

@@ -10,9 +10,13 @@
 
 namespace {
 std::atomic<std::uint64_t> g_allocations{0};
+// The calling thread's own: the tick's thread while the service's threads
+// (socket, watchdog, saver) allocate as they please.
+thread_local std::uint64_t t_allocations = 0;
 
 void* allocate(std::size_t size, std::size_t alignment) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (size == 0) size = 1;
   void* p = nullptr;
   if (alignment <= alignof(std::max_align_t)) {
@@ -27,6 +31,7 @@ void* allocate(std::size_t size, std::size_t alignment) {
 
 namespace cmracd::test {
 std::uint64_t allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+std::uint64_t thread_allocation_count() { return t_allocations; }
 }  // namespace cmracd::test
 
 void* operator new(std::size_t size) {

@@ -7,12 +7,23 @@
 namespace cmracd::test {
 
 std::uint64_t allocation_count();
+std::uint64_t thread_allocation_count();  // the calling thread's allocations only
 
 // Allocations made between construction and allocations().
 class AllocationScope {
  public:
   AllocationScope() : start_(allocation_count()) {}
   std::uint64_t allocations() const { return allocation_count() - start_; }
+
+ private:
+  std::uint64_t start_;
+};
+
+// The same, counting the calling thread's allocations only.
+class ThreadAllocationScope {
+ public:
+  ThreadAllocationScope() : start_(thread_allocation_count()) {}
+  std::uint64_t allocations() const { return thread_allocation_count() - start_; }
 
  private:
   std::uint64_t start_;
