@@ -39,3 +39,5 @@ if(CMRACD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+include(cmake/Install.cmake)
