@@ -153,3 +153,12 @@ add_test(NAME e2e.resolved.heater_robust_mrac_defaults COMMAND ${roundtrip} $<TA
 
 # A failing log or summary is reported with exit code 4 and the lost rows counted (issue 9).
 add_test(NAME e2e.log_failures_are_reported COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/log_failure.sh $<TARGET_FILE:cmracd> ${brake})
+
+# The bench service (issue 12): the real daemon on the simulated heater on the real clock, with a
+# notify receiver standing in for systemd, driven by cmracctl (tests/e2e/service_e2e.py).
+foreach(scenario notify_watchdog operator_session fault_acknowledge persistence reload)
+  add_test(NAME e2e.service.${scenario}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service_e2e.py $<TARGET_FILE:cmracd>
+                   $<TARGET_FILE:cmracctl> ${profiles}/air_heater_sim.yaml ${scenario})
+  set_tests_properties(e2e.service.${scenario} PROPERTIES TIMEOUT 180)
+endforeach()

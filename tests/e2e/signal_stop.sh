@@ -16,7 +16,7 @@ shift 5
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
-for sig in TERM INT HUP QUIT USR1 USR2 PIPE ALRM XFSZ; do
+for sig in TERM INT QUIT USR1 USR2 PIPE ALRM XFSZ; do  # HUP reloads (tests/e2e/service_test.py)
   case $sig in TERM | INT) want=0 ;; PIPE | XFSZ) want=4 ;; *) want=5 ;; esac
   log=$work/$sig.csv summary=$work/$sig.json
   "$cmracd" --config "$profile" --clock real --duration 1000 --log "$log" --summary "$summary" \
