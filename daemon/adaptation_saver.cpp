@@ -2,7 +2,6 @@
 
 #include <chrono>
 
-#include "daemon/stop_signals.hpp"
 
 namespace cmracd::daemon {
 
@@ -16,25 +15,9 @@ AdaptationSaver::AdaptationSaver(AdaptationExport& exports, std::string path, Ad
 
 AdaptationSaver::~AdaptationSaver() { stop(); }
 
-void AdaptationSaver::start() {
-  StopSignals::block();
-  thread_ = std::thread([this] { run(); });
-  StopSignals::unblock();
-}
+void AdaptationSaver::start() { thread_.start(kPollInterval, [this] { save_offered(); }); }
 
-void AdaptationSaver::stop() {
-  if (!thread_.joinable()) return;
-  stop_.store(true);
-  thread_.join();
-}
-
-void AdaptationSaver::run() {
-  while (!stop_.load()) {
-    save_offered();
-    std::this_thread::sleep_for(kPollInterval);
-  }
-  save_offered();
-}
+void AdaptationSaver::stop() { thread_.stop(); }
 
 void AdaptationSaver::save_offered() {
   std::vector<double> values;

@@ -7,12 +7,12 @@
 #include <atomic>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include <spdlog/logger.h>
 
 #include "daemon/adaptation_export.hpp"
 #include "daemon/adaptation_store.hpp"
+#include "daemon/polling_thread.hpp"
 
 namespace cmracd::daemon {
 
@@ -32,7 +32,6 @@ class AdaptationSaver {
   std::uint64_t failures() const { return failures_.load(); }
 
  private:
-  void run();
   void save_offered();
 
   AdaptationExport& exports_;
@@ -40,8 +39,7 @@ class AdaptationSaver {
   AdaptationRecord record_;
   std::shared_ptr<spdlog::logger> log_;
   std::atomic<std::uint64_t> failures_{0};
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  PollingThread thread_;
 };
 
 }  // namespace cmracd::daemon

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "daemon/daemon_log.hpp"
-#include "daemon/stop_signals.hpp"
 
 namespace cmracd::daemon {
 
@@ -45,25 +44,9 @@ EventLogger::EventLogger(SpscRing<supervisor::Event>& ring, std::shared_ptr<spdl
 
 EventLogger::~EventLogger() { stop(); }
 
-void EventLogger::start() {
-  StopSignals::block();  // process signals are the loop thread's
-  thread_ = std::thread([this] { run(); });
-  StopSignals::unblock();
-}
+void EventLogger::start() { thread_.start(kPollInterval, [this] { drain(); }); }
 
-void EventLogger::stop() {
-  if (!thread_.joinable()) return;
-  stop_.store(true);
-  thread_.join();
-}
-
-void EventLogger::run() {
-  while (!stop_.load()) {
-    drain();
-    std::this_thread::sleep_for(kPollInterval);
-  }
-  drain();
-}
+void EventLogger::stop() { thread_.stop(); }
 
 void EventLogger::drain() {
   using namespace supervisor;

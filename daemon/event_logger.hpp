@@ -3,13 +3,12 @@
 // (daemon/daemon_log.hpp) as they happen: a thread of normal priority pops
 // them, logs each one with its journal fields and keeps them for the run's
 // summary. The tick only pushes into the ring (full: dropped and counted).
-#include <atomic>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include <spdlog/logger.h>
 
+#include "daemon/polling_thread.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "daemon/supervisor/supervisor_event.hpp"
 
@@ -30,13 +29,11 @@ class EventLogger {
 
  private:
   void drain();
-  void run();
 
   SpscRing<supervisor::Event>& ring_;
   std::shared_ptr<spdlog::logger> log_;
   std::vector<supervisor::Event> events_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  PollingThread thread_;
 };
 
 // One line for an event ("fault raised: measurement_lost ...").

@@ -46,16 +46,12 @@ ServiceThread::~ServiceThread() { stop(); }
 
 void ServiceThread::start() {
   last_advance_ns_ = monotonic_ns();
-  StopSignals::block();
-  thread_ = std::thread([this] { run(); });
-  StopSignals::unblock();
+  std::int64_t poll = kMaxPollNs;
+  if (watchdog_ns_ > 0 && watchdog_ns_ / 4 < poll) poll = watchdog_ns_ / 4;
+  thread_.start(std::chrono::nanoseconds(poll), [this] { step(); }, /*final_pass=*/false);
 }
 
-void ServiceThread::stop() {
-  if (!thread_.joinable()) return;
-  stop_.store(true);
-  thread_.join();
-}
+void ServiceThread::stop() { thread_.stop(); }
 
 void ServiceThread::notify_ready() {
   notify(log_, "READY=1\nSTATUS=READY (disarmed)");
@@ -63,17 +59,11 @@ void ServiceThread::notify_ready() {
 void ServiceThread::notify_stopping() { notify(log_, "STOPPING=1\nSTATUS=stopping: the safe value is being written"); }
 void ServiceThread::notify_reloading() { notify(log_, "RELOADING=1\nSTATUS=reloading the profile"); }
 
-void ServiceThread::run() {
-  std::int64_t poll = kMaxPollNs;
-  if (watchdog_ns_ > 0 && watchdog_ns_ / 4 < poll) poll = watchdog_ns_ / 4;
-  while (!stop_.load()) {
-    const std::int64_t now = monotonic_ns();
-    watch_loop(now);
-    update_status(false);
-    if (StopSignals::take_reload_request()) handle_reload();
-    if (reload_waiting_) follow_reload();
-    std::this_thread::sleep_for(std::chrono::nanoseconds(poll));
-  }
+void ServiceThread::step() {
+  watch_loop(monotonic_ns());
+  update_status(false);
+  if (StopSignals::take_reload_request()) handle_reload();
+  if (reload_waiting_) follow_reload();
 }
 
 void ServiceThread::watch_loop(std::int64_t now) {
@@ -130,8 +120,7 @@ void ServiceThread::handle_reload() {
 void ServiceThread::follow_reload() {
   const int r = port_.reload.load(std::memory_order_acquire);
   if (r == op::LoopPort::reload_accepted) {
-    reload_waiting_ = false;
-    log_->info("reload accepted: the run ends here and the new profile starts");
+    reload_waiting_ = false;  // the run ends at this tick; ServiceRun logs it, as this thread may be stopped first
   } else if (r == op::LoopPort::reload_refused) {
     reload_waiting_ = false;
     const auto s = static_cast<supervisor::State>(port_.reload_refused_in.load());

@@ -18,11 +18,11 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include <spdlog/logger.h>
 
 #include "daemon/operator/loop_port.hpp"
+#include "daemon/polling_thread.hpp"
 
 namespace cmracd::daemon {
 
@@ -49,7 +49,7 @@ class ServiceThread {
   std::uint64_t watchdog_pings() const { return pings_.load(); }
 
  private:
-  void run();
+  void step();
   void watch_loop(std::int64_t now);
   void update_status(bool force);
   void handle_reload();
@@ -67,8 +67,7 @@ class ServiceThread {
   std::uint32_t last_faults_ = 0;
   bool reload_waiting_ = false;
   std::atomic<std::uint64_t> pings_{0};
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
+  PollingThread thread_;
 };
 
 }  // namespace cmracd::daemon
