@@ -50,6 +50,8 @@ const KeyTable<sup::SupervisorConfig>& supervisor_keys() {
     k.number("ramp_rate_per_s", &C::ramp_rate_per_s, Range::positive(), "actuator unit / s",
              "the `ramp` reaction's rate to the safe value")
         .default_shown_as("the output range per second");
+    k.choice("stop", &C::stop_ramp, {{"step", false}, {"ramp", true}},
+             "the orderly stop (SIGTERM, SIGINT, the end of --duration) writes the safe value at once, or ramps to it at `ramp_rate_per_s`");
     k.number("clear_s", &C::clear_s, Range::non_negative(), "s",
              "a self-clearing fault's condition must have been absent this long")
         .default_shown_as("10 ticks");

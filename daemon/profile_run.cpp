@@ -85,6 +85,19 @@ ProfileRunResult ProfileRun::run(const ProfileRunOptions& options) {
     }
   }
   result.stats = run_loop(pipeline, clock, profile_.period_s, ticks, options.stop, result.latency.get());
+  if (run_config.supervisor.stop_ramp && !pipeline.end_requested()) {
+    // The stop's ramp (supervisor.stop: ramp), tick by tick on the same
+    // clock, bounded by the time the whole output range takes at the rate.
+    const auto period_ns = static_cast<std::int64_t>(std::llround(profile_.period_s * 1e9));
+    const double range = run_config.output.u_max - run_config.output.u_min;
+    const std::int64_t most = 2 + static_cast<std::int64_t>(std::ceil(range / pipeline.supervisor().ramp_rate() / profile_.period_s));
+    std::int64_t deadline = clock.now_ns();
+    for (std::int64_t n = 0; n < most; ++n) {
+      deadline += period_ns;
+      (void)clock.sleep_until(deadline);
+      if (pipeline.ramp_to_safe(result.stats.next_tick++)) break;
+    }
+  }
   // The orderly stop, however the loop ended: the safe value written and
   // logged, the driver's confirmation of it, then the log flushed and closed.
   result.stopped_by_signal = options.stop && options.stop->load();

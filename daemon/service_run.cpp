@@ -137,6 +137,7 @@ ServiceRunEnd ServiceRun::run(OutputFiles& outputs) {
     if (saver) saver->stop();
     throw;
   }
+  if (r.reload_accepted && log_) log_->info("reload accepted: this run ends here, the new profile starts");
   if (service) {
     if (r.reload_accepted)
       service->notify_reloading();

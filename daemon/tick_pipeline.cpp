@@ -181,9 +181,30 @@ void TickPipeline::record(double t, double r, double y, const Commanded& c, bool
   record_.active_faults = supervisor_.active_faults();
 }
 
+bool TickPipeline::ramp_to_safe(std::int64_t k) {
+  const double t = static_cast<double>(k) * config_.period_s;
+  const double dt = config_.period_s;
+  if (supervisor_.state() == supervisor::State::running || supervisor_.state() == supervisor::State::hold ||
+      supervisor_.state() == supervisor::State::tripped)
+    (void)supervisor_.command(supervisor::Command::disarm);
+  const double safe = config_.safe_output;
+  const double from = u_applied_prev_;
+  if (from == safe || !std::isfinite(from)) return true;
+  (void)hal_.read(t, dt);  // the log goes on showing the plant
+  const double step = supervisor_.ramp_rate() * dt;
+  const double u = std::fabs(safe - from) <= step ? safe : from + std::copysign(step, safe - from);
+  write(t, dt, u);
+  record(t, record_.r, hal_.input(config_.measured_input).value, Commanded{kNaN, {}, supervisor::Drive::none}, false);
+  record_.e_c = kNaN;
+  if (log_) (void)log_->try_push(record_);
+  return u_applied_prev_ == safe || u_applied_prev_ == from;  // there, or the actuator does not follow (stop trying)
+}
+
 hal::HalStatus TickPipeline::stop(std::int64_t k, double log_wait_s) {
   const double t = static_cast<double>(k) * config_.period_s;
-  (void)supervisor_.command(supervisor::Command::disarm);  // refused in FAULT, which is as safe
+  const supervisor::State s = supervisor_.state();
+  if (s == supervisor::State::running || s == supervisor::State::hold || s == supervisor::State::tripped)
+    (void)supervisor_.command(supervisor::Command::disarm);  // FAULT stays FAULT, which is as safe
   hal_.set_output(config_.actuator_output, config_.safe_output);
   if (config_.watchdog_output) hal_.set_output(*config_.watchdog_output, supervisor_.watchdog_level());
   const hal::HalStatus ws = hal_.write(t, config_.period_s);

@@ -72,6 +72,10 @@ class TickPipeline {
   // ring: the loop is over, no deadline is left to protect). Returns the
   // write's status; the driver's deactivate() confirms delivery after it.
   hal::HalStatus stop(std::int64_t k, double log_wait_s);
+  // One tick of the stop's ramp (supervisor.stop: ramp), before stop():
+  // disarmed, the applied value moves towards the safe value by the
+  // supervisor's ramp rate; the row is logged. True once it is there.
+  bool ramp_to_safe(std::int64_t k);
   // monotonic_ns() when stop() wrote the safe value; 0 before it.
   std::int64_t stop_written_at_ns() const { return stop_written_at_ns_; }
 

@@ -123,6 +123,7 @@ class Supervisor {
   std::int64_t refill_ticks() const { return refill_ticks_; }
   std::int64_t blend_ticks() const { return blend_ticks_; }
   std::int64_t clear_ticks() const { return clear_ticks_; }
+  double ramp_rate() const { return ramp_rate_; }  // actuator units per second
 
  private:
   struct Detector {

@@ -119,6 +119,9 @@ struct SupervisorConfig {
   bool auto_arm = true;  // arm at the first tick (sim, CI); false: wait for an arm command
   // Safe-value ramp of the `ramp` reaction; NaN: the output range per second.
   double ramp_rate_per_s = kUnset;
+  // The orderly stop: the safe value at once (false), or a ramp to it at
+  // ramp_rate_per_s, tick by tick, before the final write (true).
+  bool stop_ramp = false;
   // A self-clearing fault's condition must have been absent this long; NaN: 10 ticks.
   double clear_s = kUnset;
   // Re-entry (arm, resume, recovery): the command is blended from the applied

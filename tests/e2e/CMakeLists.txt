@@ -156,7 +156,7 @@ add_test(NAME e2e.log_failures_are_reported COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/
 
 # The bench service (issue 12): the real daemon on the simulated heater on the real clock, with a
 # notify receiver standing in for systemd, driven by cmracctl (tests/e2e/service_e2e.py).
-foreach(scenario notify_watchdog operator_session fault_acknowledge persistence reload)
+foreach(scenario notify_watchdog operator_session fault_acknowledge persistence reload stop_ramp)
   add_test(NAME e2e.service.${scenario}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/service_e2e.py $<TARGET_FILE:cmracd>
                    $<TARGET_FILE:cmracctl> ${profiles}/air_heater_sim.yaml ${scenario})

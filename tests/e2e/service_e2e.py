@@ -8,7 +8,7 @@ driven with cmracctl. One scenario per invocation (one ctest test each):
   service_e2e.py CMRACD CMRACCTL PROFILE SCENARIO
 
 Scenarios: notify_watchdog, operator_session, fault_acknowledge,
-persistence, reload. Each prints what it checked and exits 1 on the first
+persistence, reload, stop_ramp. Each prints what it checked and exits 1 on the first
 broken expectation (with the daemon's log).
 """
 import json
@@ -407,7 +407,28 @@ def reload(work):
     check(rc == 0, f"SIGTERM exits 0 after a reload (exit {rc})")
 
 
-SCENARIOS = {f.__name__: f for f in (notify_watchdog, operator_session, fault_acknowledge, persistence, reload)}
+def stop_ramp(work):
+    # supervisor.stop: ramp at 2 V/s: SIGTERM walks the heater's voltage down, 0.1 V a tick.
+    rate = 2.0
+    d = Daemon(work, sets=["supervisor.stop=ramp", f"supervisor.ramp_rate_per_s={rate}"])
+    try:
+        d.ctl("arm")
+        d.wait_status(lambda s: s["u"] is not None and float(s["u"]) > 1.0, "the heater above 1 V", timeout=15)
+    finally:
+        rc = d.stop()
+    check(rc == 0, f"SIGTERM with a ramp exits 0 (exit {rc})")
+    rows = d.log_rows()
+    last_running = max(i for i, r in enumerate(rows) if r["supervisor_state"] == "2")
+    ramp = [float(r["u"]) for r in rows[last_running:]]
+    steps = [a - b for a, b in zip(ramp, ramp[1:])]
+    check(len(ramp) >= 10, f"the stop ramped over {len(ramp) - 1} ticks (from {ramp[0]:.3f} V)")
+    check(all(-1e-9 <= st <= rate * PERIOD + 1e-9 for st in steps),
+          f"down by at most {rate * PERIOD:.2f} V a tick (largest {max(steps):.4f} V)")
+    check(ramp[-1] == SAFE_U, f"and ends at the safe value ({ramp[-1]})")
+
+
+SCENARIOS = {f.__name__: f for f in (notify_watchdog, operator_session, fault_acknowledge, persistence, reload,
+                                     stop_ramp)}
 
 if __name__ == "__main__":
     with tempfile.TemporaryDirectory() as work:
