@@ -1,9 +1,11 @@
 // cmracctl against a real ControlServer (in this process, with a fake loop
 // thread): subcommands, output, exit codes, the shell's one connection.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -108,8 +110,10 @@ TEST_F(CmracctlTest, AnotherOwnerMakesItBusy) {
   ASSERT_EQ(std::system(holder.c_str()), 0);
   std::ofstream feed(fifo);
   feed << "take-control\n" << std::flush;
+  // Deadlines, not counts: a loaded machine (ctest -j2 under ASan) starts the holder late.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   CtlRun busy;
-  for (int i = 0; i < 100; ++i) {
+  while (std::chrono::steady_clock::now() < give_up) {
     busy = run(sock() + " hold");
     if (busy.rc == 1 && busy.err.find("Busy") != std::string::npos) break;
     usleep(20000);
@@ -118,7 +122,8 @@ TEST_F(CmracctlTest, AnotherOwnerMakesItBusy) {
   EXPECT_NE(busy.err.find("control is held by holder (pid "), std::string::npos) << busy.err;
   feed.close();  // the shell ends, control is free again
   CtlRun hold;
-  for (int i = 0; i < 100; ++i) {
+  const auto give_up_free = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < give_up_free) {
     hold = run(sock() + " hold");
     if (hold.rc == 0) break;
     usleep(20000);
