@@ -350,8 +350,8 @@ def persistence(work):
     try:
         check(d.wait_log("warm start from"), "restored at the restart (the log says so)")
         st = d.status()
-        check(st["parameters"] == saved_status["parameters"],
-              f"the restored parameters are the saved ones ({st['parameters']})")
+        check(st["parameters"] == saved_status["parameters"] and st["estimates"] == saved_status["estimates"],
+              f"the restored parameters and estimates are the saved ones ({st['parameters']}, {st['estimates']})")
         r = d.ctl("save-parameters")
         check(r.returncode == 0, "SaveParameters applied")
     finally:
@@ -365,6 +365,11 @@ def persistence(work):
         check("ignored" in err and "adaptation.json" in err, "a corrupt state file is reported and ignored")
         st = d.status()
         check(state_of(st) == "READY", "and the daemon runs on")
+        d.ctl("arm")  # one step fills the estimates in the status
+        t_arm = int(st["tick"])
+        st = d.wait_status(lambda s: state_of(s) == "RUNNING" and int(s["tick"]) > t_arm + 2 and s["estimates"], "armed")
+        check(st["estimates"] != saved_status["estimates"],
+              f"from the profile's initial estimates ({st['estimates']}), not the saved ones: the restore above was no accident")
     finally:
         rc = d.stop()
     check(rc == 0, f"exit 0 after a corrupt state file (exit {rc})")
