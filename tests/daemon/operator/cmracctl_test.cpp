@@ -110,14 +110,17 @@ TEST_F(CmracctlTest, AnotherOwnerMakesItBusy) {
   ASSERT_EQ(std::system(holder.c_str()), 0);
   std::ofstream feed(fifo);
   feed << "take-control\n" << std::flush;
-  // Deadlines, not counts: a loaded machine (ctest -j2 under ASan) starts the holder late.
+  // Wait, reading only, until the holder has control: a `hold` of ours sent
+  // earlier would take control itself, the holder's take-control would then
+  // be busy, and its shell would end (under ASan the holder starts late).
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  CtlRun busy;
-  while (std::chrono::steady_clock::now() < give_up) {
-    busy = run(sock() + " hold");
-    if (busy.rc == 1 && busy.err.find("Busy") != std::string::npos) break;
-    usleep(20000);
+  bool held = false;
+  while (!held && std::chrono::steady_clock::now() < give_up) {
+    held = run(sock() + " --json status").out.find("holder (pid") != std::string::npos;
+    if (!held) usleep(20000);
   }
+  ASSERT_TRUE(held) << "the holder never took control";
+  const CtlRun busy = run(sock() + " hold");
   EXPECT_EQ(busy.rc, 1);
   EXPECT_NE(busy.err.find("control is held by holder (pid "), std::string::npos) << busy.err;
   feed.close();  // the shell ends, control is free again
