@@ -25,9 +25,9 @@ AdaptationRecord adaptation_record(const config::Profile& profile, const Control
 }
 
 std::string restore_adaptation(const std::string& path, const AdaptationRecord& expected, ControllerSlot& controller,
-                               bool* restored) {
-  *restored = false;
+                               AdaptationStatus* status) {
   const AdaptationLoad load = load_adaptation(path, expected.fingerprint, expected.names);
+  *status = load.status;
   switch (load.status) {
     case AdaptationStatus::absent:
       return "no saved adaptation at " + path + ": a cold start from the profile's initial parameters";
@@ -35,10 +35,11 @@ std::string restore_adaptation(const std::string& path, const AdaptationRecord& 
       return "saved adaptation ignored, a cold start from the profile's initial parameters: " + load.message;
     case AdaptationStatus::restored: {
       std::string why;
-      if (!controller.set_warm_start(load.values, &why))
+      if (!controller.set_warm_start(load.values, &why)) {
+        *status = AdaptationStatus::ignored;
         return "saved adaptation at " + path + " ignored, a cold start: " + why;
+      }
       controller.reset(0.0, 0.0, 0.0);  // the slot's state holds it from now (the first arm re-seats it)
-      *restored = true;
       return "warm start from " + path + " (saved at tick " + std::to_string(load.saved_at_tick) + ", " + load.law + ")";
     }
   }

@@ -18,8 +18,9 @@ std::string adaptation_path(const std::string& state_dir);
 AdaptationRecord adaptation_record(const config::Profile& profile, const ControllerSlot& controller);
 
 // Loads the file and, when it matches, sets it as the controller's warm
-// start. Returns the line to log ("" for a cold start without a file).
+// start. Returns the line to log; *status says what happened (ignored also
+// when the file matched but the law refused the values).
 std::string restore_adaptation(const std::string& path, const AdaptationRecord& expected, ControllerSlot& controller,
-                               bool* restored);
+                               AdaptationStatus* status);
 
 }  // namespace cmracd::daemon

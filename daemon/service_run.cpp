@@ -79,9 +79,9 @@ ServiceRunEnd ServiceRun::run(OutputFiles& outputs) {
   if (!cli_.state_dir.empty()) {
     state_path = adaptation_path(cli_.state_dir);
     AdaptationRecord record = adaptation_record(profile_, run_.controller());
-    bool restored = false;
-    const std::string line = restore_adaptation(state_path, record, run_.controller(), &restored);
-    if (restored || line.find("ignored") == std::string::npos)
+    AdaptationStatus status = AdaptationStatus::absent;
+    const std::string line = restore_adaptation(state_path, record, run_.controller(), &status);
+    if (status != AdaptationStatus::ignored)
       log_->info("{}", line);
     else
       log_->warn("{}", line);

@@ -61,7 +61,7 @@ void ServiceThread::notify_reloading() { notify(log_, "RELOADING=1\nSTATUS=reloa
 
 void ServiceThread::step() {
   watch_loop(monotonic_ns());
-  update_status(false);
+  update_status();
   if (StopSignals::take_reload_request()) handle_reload();
   if (reload_waiting_) follow_reload();
 }
@@ -88,11 +88,11 @@ void ServiceThread::watch_loop(std::int64_t now) {
   }
 }
 
-void ServiceThread::update_status(bool force) {
+void ServiceThread::update_status() {
   op::StatusSnapshot st;
   if (!port_.status.load(st)) return;
   const int state = static_cast<int>(st.state);
-  if (!force && state == last_state_ && st.active_faults == last_faults_) return;
+  if (state == last_state_ && st.active_faults == last_faults_) return;
   last_state_ = state;
   last_faults_ = st.active_faults;
   std::string s = "STATUS=";

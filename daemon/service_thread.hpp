@@ -51,7 +51,7 @@ class ServiceThread {
  private:
   void step();
   void watch_loop(std::int64_t now);
-  void update_status(bool force);
+  void update_status();
   void handle_reload();
   void follow_reload();
 

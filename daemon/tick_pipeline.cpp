@@ -181,12 +181,16 @@ void TickPipeline::record(double t, double r, double y, const Commanded& c, bool
   record_.active_faults = supervisor_.active_faults();
 }
 
+void TickPipeline::disarm_for_stop() {
+  const supervisor::State s = supervisor_.state();
+  if (s == supervisor::State::running || s == supervisor::State::hold || s == supervisor::State::tripped)
+    (void)supervisor_.command(supervisor::Command::disarm);  // READY is already; FAULT stays FAULT, which is as safe
+}
+
 bool TickPipeline::ramp_to_safe(std::int64_t k) {
   const double t = static_cast<double>(k) * config_.period_s;
   const double dt = config_.period_s;
-  if (supervisor_.state() == supervisor::State::running || supervisor_.state() == supervisor::State::hold ||
-      supervisor_.state() == supervisor::State::tripped)
-    (void)supervisor_.command(supervisor::Command::disarm);
+  disarm_for_stop();
   const double safe = config_.safe_output;
   const double from = u_applied_prev_;
   if (from == safe || !std::isfinite(from)) return true;
@@ -202,9 +206,7 @@ bool TickPipeline::ramp_to_safe(std::int64_t k) {
 
 hal::HalStatus TickPipeline::stop(std::int64_t k, double log_wait_s) {
   const double t = static_cast<double>(k) * config_.period_s;
-  const supervisor::State s = supervisor_.state();
-  if (s == supervisor::State::running || s == supervisor::State::hold || s == supervisor::State::tripped)
-    (void)supervisor_.command(supervisor::Command::disarm);  // FAULT stays FAULT, which is as safe
+  disarm_for_stop();
   hal_.set_output(config_.actuator_output, config_.safe_output);
   if (config_.watchdog_output) hal_.set_output(*config_.watchdog_output, supervisor_.watchdog_level());
   const hal::HalStatus ws = hal_.write(t, config_.period_s);

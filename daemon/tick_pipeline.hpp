@@ -109,6 +109,7 @@ class TickPipeline {
   // The control and output-chain stages with the controller the plan names.
   Commanded control(const supervisor::Plan& plan, const supervisor::InputVerdict& in, double r);
   void write(double t, double dt, double u);
+  void disarm_for_stop();  // the orderly stop's disarm, only where the supervisor allows it
   // Operator commands (daemon/tick_operator.cpp).
   void apply_operator_commands(std::int64_t k, double y);
   bool apply(const op::LoopCommand& c, double y, op::LoopReply& reply);
